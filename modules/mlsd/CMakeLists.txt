@@ -1,0 +1,32 @@
+set(the_description "M-LSD: deep line segment detection through cv::dnn")
+
+if(COMMAND ocv_define_module)
+  # Built inside an OpenCV source tree (OPENCV_EXTRA_MODULES_PATH=<repo>/modules).
+  # The graph rewrite needs ONNX's protobuf classes; opencv_dnn is built against protobuf too.
+  find_package(Protobuf QUIET)
+  find_package(ONNX QUIET)
+  if(NOT TARGET onnx_proto)
+    ocv_module_disable(mlsd)
+  endif()
+  ocv_define_module(mlsd opencv_core opencv_imgproc opencv_dnn WRAP python)
+  ocv_target_link_libraries(${the_module} PRIVATE onnx_proto)
+  return()
+endif()
+
+# Standalone build (top-level CMakeLists.txt): a plain shared library named as the contrib
+# module would be, so that code written against either links the same way.
+file(GLOB mlsd_srcs "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+add_library(opencv_mlsd SHARED ${mlsd_srcs})
+add_library(mlsd::mlsd ALIAS opencv_mlsd)
+target_include_directories(opencv_mlsd
+  PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    ${OpenCV_INCLUDE_DIRS}
+  PRIVATE
+    ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# Only what the module uses: never highgui.
+target_link_libraries(opencv_mlsd
+  PUBLIC opencv_core opencv_imgproc opencv_dnn
+  PRIVATE onnx_proto)
+target_compile_options(opencv_mlsd PRIVATE -Wall -Wextra)
+set_target_properties(opencv_mlsd PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)

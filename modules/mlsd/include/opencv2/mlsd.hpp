@@ -1,0 +1,162 @@
+// This file is part of the mlsd module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+
+#ifndef OPENCV_MLSD_HPP
+#define OPENCV_MLSD_HPP
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/dnn.hpp>
+
+/**
+@defgroup mlsd M-LSD: deep line segment detection
+
+M-LSD @cite Gu2022MLSD is a light-weight network that predicts, for every cell of a map at half
+the input resolution, how likely the cell is the centre of a line segment and the displacements
+from that centre to the segment's two end points ("tri-points" representation, after
+TP-LSD @cite Huang2020TPLSD). This module runs the four released M-LSD models (tiny and large,
+320x320 and 512x512 input) through cv::dnn and returns segments where
+cv::LineSegmentDetector (LSD @cite GromponeVonGioi2010LSD) would, so that it can replace it
+behind a `cv::Ptr<cv::LineSegmentDetector>`.
+
+Coordinate convention: segments are in pixels of the image passed to detect(), computed exactly as
+the official pipeline does: a network-input coordinate `u` (0..S) maps to `u * W / S` (and `v * H / S`),
+so the image spans [0, W] x [0, H]. cv::LineSegmentDetector uses the same extent (lsd.cpp adds
+0.5 px to its pixel-centre coordinates), so both detectors' segments can be compared directly.
+*/
+
+namespace cv {
+namespace mlsd {
+
+//! @addtogroup mlsd
+//! @{
+
+/** @brief M-LSD line segment detector, a drop-in cv::LineSegmentDetector.
+
+Create it with cv::mlsd::createLineSegmentDetector(). The model file is one of the official ONNX
+exports (`mlsd_320x320_tiny.onnx`, ...) or a PyTorch export with NCHW input `[1,4,S,S]` or
+`[1,3,S,S]` and the raw 16-map output `[1,16,S/2,S/2]`; the loader rewrites the graph in memory
+so that OpenCV's ONNX importer accepts it, the file itself is never changed.
+
+A detector may be shared between threads: detect() calls on one object are serialised (the
+underlying cv::dnn::Net is not reentrant). For parallel throughput give each thread its own
+detector.
+*/
+class CV_EXPORTS_W LineSegmentDetector : public cv::LineSegmentDetector
+{
+public:
+    /** @brief Detection settings. The defaults are the official M-LSD pipeline's display settings. */
+    struct CV_EXPORTS_W_SIMPLE Params
+    {
+        CV_WRAP Params();
+
+        /** Keep a centre only when its score (sigmoid of the centre map, 0..1) is strictly greater
+            than this. Official default 0.10. Range [0, 1]. */
+        CV_PROP_RW float scoreThreshold;
+
+        /** Keep a segment only when it is strictly longer than this, measured in pixels of the
+            network's S x S input (the image after resizing to the model's input size). The
+            official pipeline thresholds the same length in output-map pixels, which are twice as
+            large: the official 20 map px is the default 40 here. On a square image of side N a
+            segment of L input px is L * N / S image px long. Range [0, inf). */
+        CV_PROP_RW float lengthThreshold;
+
+        /** How many centres, best first, are considered before the two thresholds are applied
+            (official default 200). Range [1, 100000]. */
+        CV_PROP_RW int topK;
+
+        /** Clip every segment to the image rectangle [0, W] x [0, H] (in float; a segment wholly
+            outside is dropped). The official pipeline does not clip, and its segments can end
+            well outside the image; set this to false to get them unchanged. Default true. */
+        CV_PROP_RW bool clipToImage;
+
+        /** cv::dnn backend passed to cv::dnn::Net::setPreferableBackend (default
+            cv::dnn::DNN_BACKEND_OPENCV). */
+        CV_PROP_RW int backend;
+
+        /** cv::dnn target passed to cv::dnn::Net::setPreferableTarget (default
+            cv::dnn::DNN_TARGET_CPU). */
+        CV_PROP_RW int target;
+
+        /** @brief Reads the fields present in @p fn (names as the members); absent ones keep their value. */
+        void read(const FileNode& fn);
+        /** @brief Writes all fields, under the members' names. */
+        void write(FileStorage& fs) const;
+    };
+
+    /** @brief Detects line segments in @p image.
+
+    @param image `CV_8UC1` (gray), `CV_8UC3` (BGR) or `CV_8UC4` (BGRA, alpha ignored), any size,
+           continuous or not. Gray and BGRA give the same segments as the equivalent BGR image.
+    @param lines output segments `(x1, y1, x2, y2)` in image pixels, best score first:
+           `std::vector<Vec4f>`, `std::vector<Vec4i>` (rounded) or a `1xN CV_32FC4` Mat.
+    @param width `1xN CV_32F`, 1.0 for every segment: M-LSD does not estimate a line width
+           (cv::LineSegmentDetector's refined widths have no counterpart).
+    @param prec `1xN CV_32F`, 0 for every segment: M-LSD has no angle-precision parameter.
+    @param nfa `1xN CV_32F`, the segment's centre score in (0, 1). Like LSD's `-log10(NFA)`,
+           larger means more confident, but the scales differ.
+    */
+    CV_WRAP virtual void detect(InputArray image, OutputArray lines,
+                                OutputArray width = noArray(), OutputArray prec = noArray(),
+                                OutputArray nfa = noArray()) CV_OVERRIDE = 0;
+
+    /** @brief Detects line segments and returns each one's confidence.
+    @param image as in detect().
+    @param lines as in detect().
+    @param scores `1xN CV_32F` (or `std::vector<float>`), the centre score of each segment.
+    */
+    CV_WRAP virtual void detectWithScores(InputArray image, OutputArray lines, OutputArray scores) = 0;
+
+    /** @brief Draws segments on @p image, exactly as cv::LineSegmentDetector::drawSegments. */
+    CV_WRAP virtual void drawSegments(InputOutputArray image, InputArray lines) CV_OVERRIDE = 0;
+
+    /** @brief Compares two sets of segments, exactly as cv::LineSegmentDetector::compareSegments. */
+    CV_WRAP virtual int compareSegments(const Size& size, InputArray lines1, InputArray lines2,
+                                        InputOutputArray image = noArray()) CV_OVERRIDE = 0;
+
+    /** @brief The current settings. */
+    CV_WRAP virtual Params getParams() const = 0;
+    /** @brief Replaces the settings; throws cv::Exception when a field is out of range. */
+    CV_WRAP virtual void setParams(const Params& params) = 0;
+
+    /** @brief The network's input size S x S, read from the model graph. */
+    CV_WRAP virtual Size getInputSize() const = 0;
+    /** @brief `"tiny"` or `"large"`, read from the model graph (its number of weights). */
+    CV_WRAP virtual String getModelVariant() const = 0;
+};
+
+/** @brief Loads an M-LSD model and returns a detector.
+
+@param model path of the ONNX file (e.g. `mlsd_512x512_large.onnx`). Its input size and variant
+       are read from the graph, not from the name.
+@param params detection settings.
+@throws cv::Exception when the file is missing or unreadable, is not ONNX, is not an M-LSD graph,
+        or cv::dnn cannot run it; the message says which.
+*/
+CV_EXPORTS_W Ptr<LineSegmentDetector> createLineSegmentDetector(
+    const String& model, const LineSegmentDetector::Params& params = LineSegmentDetector::Params());
+
+/** @brief Turns M-LSD output maps into segments, as the official pipeline's decode does.
+
+The network part of detect() produces @p maps; this is the rest. Useful with another runtime.
+Steps: sigmoid of the centre map (channel 7), 3x3 max-suppression (a cell survives when it equals
+its neighbourhood's maximum; ties keep every tied cell), the `topK` best survivors (ties by lower
+row-major index), thresholds, then `start = c + (ch 8, ch 9)`, `end = c + (ch 10, ch 11)` scaled
+to @p imageSize.
+
+@param maps `1 x C x h x w` CV_32F blob, C >= 12, channel order as the official models.
+@param inputSize the network's input size S (width, height); map pixels are S / w input pixels.
+@param imageSize size of the image the segments are reported for.
+@param params thresholds, top-K and clipping (backend and target are ignored).
+@param lines `1xN CV_32FC4`, `std::vector<Vec4f>` or `std::vector<Vec4i>`, best score first.
+@param scores `1xN CV_32F` centre scores, or noArray().
+*/
+CV_EXPORTS_W void decodeSegments(InputArray maps, Size inputSize, Size imageSize,
+                                 const LineSegmentDetector::Params& params,
+                                 OutputArray lines, OutputArray scores = noArray());
+
+//! @}
+
+}} // namespace cv::mlsd
+
+#endif // OPENCV_MLSD_HPP

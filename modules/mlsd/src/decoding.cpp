@@ -1,0 +1,164 @@
+// This file is part of the mlsd module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+
+// Decoding: where a line is born. The official pred_lines() runs sigmoid + 3x3 max-pool NMS
+// inside the graph and top-K + thresholds in NumPy; graph_normalization.cpp cuts the graph
+// before the NMS so every layout ends in the raw maps, and the whole decode happens here.
+
+#include "precomp.hpp"
+
+namespace cv {
+namespace mlsd {
+
+namespace {
+
+// Channels of the 16 output maps used at inference (M-LSD's TP maps, official order).
+enum { kCenter = 7, kStartDx = 8, kStartDy = 9, kEndDx = 10, kEndDy = 11 };
+
+struct Candidate
+{
+    float score;
+    int index;  // row-major cell index
+};
+
+// Liang-Barsky clip of the segment to [0, w] x [0, h]; false when nothing is left.
+bool clipSegment(Vec4f& s, float w, float h)
+{
+    const float x0 = s[0], y0 = s[1], dx = s[2] - s[0], dy = s[3] - s[1];
+    float t0 = 0.f, t1 = 1.f;
+    const float p[4] = {-dx, dx, -dy, dy};
+    const float q[4] = {x0, w - x0, y0, h - y0};
+    for (int i = 0; i < 4; i++)
+    {
+        if (p[i] == 0.f)
+        {
+            if (q[i] < 0.f)
+                return false;  // parallel to this edge and outside it
+            continue;
+        }
+        const float t = q[i] / p[i];
+        if (p[i] < 0.f) t0 = std::max(t0, t);
+        else t1 = std::min(t1, t);
+    }
+    if (t0 > t1)
+        return false;
+    s = Vec4f(std::min(std::max(x0 + t0 * dx, 0.f), w), std::min(std::max(y0 + t0 * dy, 0.f), h),
+              std::min(std::max(x0 + t1 * dx, 0.f), w), std::min(std::max(y0 + t1 * dy, 0.f), h));
+    return true;
+}
+
+void checkParams(const LineSegmentDetector::Params& p)
+{
+    if (!(p.scoreThreshold >= 0.f && p.scoreThreshold <= 1.f))
+        CV_Error(Error::StsOutOfRange, "mlsd: Params::scoreThreshold must be in [0, 1], got " + std::to_string(p.scoreThreshold));
+    if (!(p.lengthThreshold >= 0.f) || std::isinf(p.lengthThreshold))
+        CV_Error(Error::StsOutOfRange, "mlsd: Params::lengthThreshold must be finite and >= 0, got " + std::to_string(p.lengthThreshold));
+    if (p.topK < 1 || p.topK > 100000)
+        CV_Error(Error::StsOutOfRange, "mlsd: Params::topK must be in [1, 100000], got " + std::to_string(p.topK));
+}
+
+} // namespace
+
+namespace detail {
+void checkDetectorParams(const LineSegmentDetector::Params& p) { checkParams(p); }
+} // namespace detail
+
+void decodeSegments(InputArray _maps, Size inputSize, Size imageSize, const LineSegmentDetector::Params& params,
+                    OutputArray _lines, OutputArray _scores)
+{
+    CV_TRACE_FUNCTION();
+    checkParams(params);
+    Mat maps = _maps.getMat();
+    if (maps.dims != 4 || maps.size[0] != 1 || maps.size[1] < 12 || maps.type() != CV_32F || maps.size[2] < 1 ||
+        maps.size[3] < 1)
+        CV_Error(Error::StsBadArg, "mlsd: decodeSegments expects a 1 x C x h x w CV_32F blob with C >= 12");
+    if (!maps.isContinuous())
+        maps = maps.clone();
+    if (inputSize.width <= 0 || inputSize.height <= 0 || imageSize.width <= 0 || imageSize.height <= 0)
+        CV_Error(Error::StsBadArg, "mlsd: decodeSegments needs positive input and image sizes");
+
+    const int h = maps.size[2], w = maps.size[3], n = h * w;
+    const float* logits = maps.ptr<float>(0, kCenter);
+    // Sigmoid first, then compare: the official NMS tests equality of sigmoid values, and two
+    // logits can share one float sigmoid near saturation.
+    std::vector<float> score(n);
+    for (int i = 0; i < n; i++)
+        score[i] = 1.f / (1.f + std::exp(-logits[i]));
+
+    // 3x3 max-pool (borders excluded, as MaxPool's padding) and keep the cells equal to it.
+    std::vector<Candidate> cand;
+    cand.reserve(1024);
+    for (int y = 0; y < h; y++)
+    {
+        const int y0 = std::max(y - 1, 0), y1 = std::min(y + 1, h - 1);
+        for (int x = 0; x < w; x++)
+        {
+            const int x0 = std::max(x - 1, 0), x1 = std::min(x + 1, w - 1);
+            const float s = score[y * w + x];
+            bool isMax = true;
+            for (int yy = y0; yy <= y1 && isMax; yy++)
+                for (int xx = x0; xx <= x1; xx++)
+                    if (score[yy * w + xx] > s) { isMax = false; break; }
+            // The official top-K runs over the suppressed map, where losers are 0 and can never
+            // pass "score > threshold"; leaving them out changes nothing.
+            if (isMax && s > 0.f && !std::isnan(s))
+                cand.push_back(Candidate{s, y * w + x});
+        }
+    }
+    auto better = [](const Candidate& a, const Candidate& b) {
+        return a.score > b.score || (a.score == b.score && a.index < b.index);
+    };
+    const size_t k = std::min(cand.size(), size_t(params.topK));
+    std::partial_sort(cand.begin(), cand.begin() + k, cand.end(), better);
+    cand.resize(k);
+
+    // Map pixels -> network-input pixels -> image pixels, per axis.
+    const float mapToInX = float(inputSize.width) / w, mapToInY = float(inputSize.height) / h;
+    const float sx = mapToInX * float(imageSize.width) / inputSize.width;
+    const float sy = mapToInY * float(imageSize.height) / inputSize.height;
+    const float minLenMap = params.lengthThreshold / mapToInX;  // official: in map pixels
+    const float* dxs = maps.ptr<float>(0, kStartDx);
+    const float* dys = maps.ptr<float>(0, kStartDy);
+    const float* dxe = maps.ptr<float>(0, kEndDx);
+    const float* dye = maps.ptr<float>(0, kEndDy);
+
+    std::vector<Vec4f> lines;
+    std::vector<float> scores;
+    for (const Candidate& c : cand)
+    {
+        if (!(c.score > params.scoreThreshold))
+            continue;
+        const int i = c.index, y = i / w, x = i % w;
+        const float ex = dxs[i] - dxe[i], ey = dys[i] - dye[i];
+        if (!(std::sqrt(ex * ex + ey * ey) > minLenMap))
+            continue;
+        Vec4f s((x + dxs[i]) * sx, (y + dys[i]) * sy, (x + dxe[i]) * sx, (y + dye[i]) * sy);
+        if (!std::isfinite(s[0]) || !std::isfinite(s[1]) || !std::isfinite(s[2]) || !std::isfinite(s[3]))
+            continue;
+        if (params.clipToImage && !clipSegment(s, float(imageSize.width), float(imageSize.height)))
+            continue;
+        lines.push_back(s);
+        scores.push_back(c.score);
+    }
+
+    if (_lines.needed())
+    {
+        Mat m(1, int(lines.size()), CV_32FC4, lines.empty() ? nullptr : lines.data());
+        if (lines.empty())
+            m = Mat(1, 0, CV_32FC4);
+        // std::vector<Vec4i> (as cv::LineSegmentDetector accepts) gets rounded coordinates.
+        if (_lines.fixedType() && _lines.type() == CV_32SC4)
+            m.convertTo(_lines, CV_32S);
+        else
+            m.copyTo(_lines);
+    }
+    if (_scores.needed())
+    {
+        if (scores.empty())
+            Mat(1, 0, CV_32F).copyTo(_scores);
+        else
+            Mat(1, int(scores.size()), CV_32F, scores.data()).copyTo(_scores);
+    }
+}
+
+}} // namespace cv::mlsd

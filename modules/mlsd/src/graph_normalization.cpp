@@ -1,0 +1,604 @@
+// This file is part of the mlsd module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+
+// Graph normalisation: the released M-LSD ONNX files (tf2onnx 1.8.5, opset 11) use constructs
+// that OpenCV 4.6's ONNX importer does not map. Rather than ask users to edit the files, the
+// loader rewrites the parsed graph in memory into an equivalent one the importer accepts:
+//
+//  1. Constant nodes become initializers (one place to look constants up).
+//  2. NHWC input: the official graph takes [1,S,S,4] and transposes to NCHW after two scalar
+//     ops; the input is declared NCHW and the Transpose dropped, so the caller feeds the blob
+//     cv::dnn works in and the aspect ratio or size can change without touching the graph.
+//  3. Output cut: the official outputs are an in-graph 3x3 max-suppression (Equal, Cast, Mul)
+//     and Slices over axes [0,2,3,1] (the importer asserts consecutive, increasing axes). The
+//     graph is cut at the 16-map tensor they read, [1,16,S/2,S/2], and the suppression is done
+//     in decoding.cpp, so both the official and a PyTorch export end in the same output.
+//  4. Split and Concat of constants (the Pad amounts) are folded: the importer cannot Split a
+//     constant.
+//  5. Clip with min/max as inputs (opset 11) becomes Clip with min/max attributes: the importer
+//     only reads attributes and asserts a single input.
+//  6. Resize whose sizes come from Shape -> Slice -> Concat(hw) gets constant scales
+//     (hw / input hw): the importer would freeze the sizes for the input size of the file.
+//  7. Nodes and initializers nothing reads any more are dropped, with the stale value_info.
+
+#include "precomp.hpp"
+
+#include <onnx/onnx_pb.h>
+
+#include <functional>
+#include <map>
+#include <set>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace cv {
+namespace mlsd {
+namespace detail {
+
+namespace {
+
+typedef std::unordered_map<std::string, onnx::TensorProto*> ConstMap;
+
+[[noreturn]] void fail(const std::string& what, const std::string& msg)
+{
+    CV_Error(Error::StsBadArg, "mlsd: " + what + ": " + msg);
+}
+
+const onnx::AttributeProto* findAttr(const onnx::NodeProto& node, const char* name)
+{
+    for (const auto& a : node.attribute())
+        if (a.name() == name)
+            return &a;
+    return nullptr;
+}
+
+std::vector<int64_t> intsAttr(const onnx::NodeProto& node, const char* name, std::vector<int64_t> def)
+{
+    const onnx::AttributeProto* a = findAttr(node, name);
+    if (!a)
+        return def;
+    return std::vector<int64_t>(a->ints().begin(), a->ints().end());
+}
+
+int64_t elementCount(const onnx::TensorProto& t, const std::string& what)
+{
+    int64_t n = 1;
+    for (int64_t d : t.dims())
+    {
+        if (d < 0 || (d > 0 && n > (int64_t(1) << 40) / d))
+            fail(what, "tensor '" + t.name() + "' declares an invalid or huge shape");
+        n *= d;
+    }
+    return n;
+}
+
+// Values of a numeric constant as doubles; checks that the stored data matches the declared shape.
+std::vector<double> tensorValues(const onnx::TensorProto& t, const std::string& what)
+{
+    const int64_t n = elementCount(t, what);
+    std::vector<double> v;
+    const std::string& raw = t.raw_data();
+    auto need = [&](size_t have, size_t elemSize) {
+        if (have != size_t(n) * elemSize)
+            fail(what, "tensor '" + t.name() + "' holds " + std::to_string(have / std::max<size_t>(elemSize, 1)) +
+                           " values but declares " + std::to_string(n));
+    };
+    switch (t.data_type())
+    {
+    case onnx::TensorProto::FLOAT:
+        if (t.has_raw_data()) { need(raw.size(), 4); v.resize(n); for (int64_t i = 0; i < n; i++) { float f; memcpy(&f, raw.data() + 4 * i, 4); v[i] = f; } }
+        else { need(t.float_data_size(), 1); v.assign(t.float_data().begin(), t.float_data().end()); }
+        break;
+    case onnx::TensorProto::INT64:
+        if (t.has_raw_data()) { need(raw.size(), 8); v.resize(n); for (int64_t i = 0; i < n; i++) { int64_t x; memcpy(&x, raw.data() + 8 * i, 8); v[i] = double(x); } }
+        else { need(t.int64_data_size(), 1); v.assign(t.int64_data().begin(), t.int64_data().end()); }
+        break;
+    case onnx::TensorProto::INT32:
+        if (t.has_raw_data()) { need(raw.size(), 4); v.resize(n); for (int64_t i = 0; i < n; i++) { int32_t x; memcpy(&x, raw.data() + 4 * i, 4); v[i] = x; } }
+        else { need(t.int32_data_size(), 1); v.assign(t.int32_data().begin(), t.int32_data().end()); }
+        break;
+    default:
+        fail(what, "constant '" + t.name() + "' has an unsupported data type " + std::to_string(t.data_type()));
+    }
+    return v;
+}
+
+onnx::TensorProto makeTensor(const std::string& name, int dataType, const std::vector<double>& values)
+{
+    onnx::TensorProto t;
+    t.set_name(name);
+    t.set_data_type(dataType);
+    t.add_dims(int64_t(values.size()));
+    for (double x : values)
+    {
+        if (dataType == onnx::TensorProto::FLOAT) t.add_float_data(float(x));
+        else if (dataType == onnx::TensorProto::INT64) t.add_int64_data(int64_t(x));
+        else t.add_int32_data(int32_t(x));
+    }
+    return t;
+}
+
+std::vector<int64_t> tensorShape(const onnx::ValueInfoProto& vi)
+{
+    std::vector<int64_t> dims;
+    if (!vi.type().has_tensor_type() || !vi.type().tensor_type().has_shape())
+        return dims;
+    for (const auto& d : vi.type().tensor_type().shape().dim())
+        dims.push_back(d.has_dim_value() ? d.dim_value() : -1);
+    return dims;
+}
+
+void setTensorShape(onnx::ValueInfoProto& vi, const std::vector<int64_t>& dims)
+{
+    auto* shape = vi.mutable_type()->mutable_tensor_type()->mutable_shape();
+    shape->clear_dim();
+    for (int64_t d : dims)
+    {
+        if (d >= 0) shape->add_dim()->set_dim_value(d);
+        else shape->add_dim()->set_dim_param("?");
+    }
+}
+
+class Normalizer
+{
+public:
+    Normalizer(onnx::ModelProto& m, const std::string& what) : model(m), g(*m.mutable_graph()), what(what) {}
+
+    ModelInfo run()
+    {
+        if (!model.has_graph() || g.node_size() == 0)
+            fail(what, "the ONNX model has no graph nodes");
+        constantsToInitializers();
+        indexConstants();
+        checkTopology();
+        findInput();
+        if (inputNHWC)
+            dropInputTranspose();
+        cutAtMapOutput();
+        prune();
+        foldConstantSplitConcat();
+        clipInputsToAttributes();
+        resizeSizesToScales();
+        prune();
+        g.clear_value_info();
+        countWeights();
+        return info;
+    }
+
+private:
+    onnx::ModelProto& model;
+    onnx::GraphProto& g;
+    std::string what;
+    ConstMap consts;
+    std::string inputName;
+    bool inputNHWC = false;
+    ModelInfo info;
+
+    void constantsToInitializers()
+    {
+        auto* nodes = g.mutable_node();
+        for (int i = 0; i < nodes->size();)
+        {
+            const onnx::NodeProto& n = nodes->Get(i);
+            if (n.op_type() == "Constant")
+            {
+                const onnx::AttributeProto* a = findAttr(n, "value");
+                if (!a || !a->has_t() || n.output_size() != 1)
+                    fail(what, "Constant node '" + n.name() + "' has no tensor value");
+                onnx::TensorProto* t = g.add_initializer();
+                *t = a->t();
+                t->set_name(n.output(0));
+                nodes->DeleteSubrange(i, 1);
+            }
+            else
+                i++;
+        }
+    }
+
+    void indexConstants()
+    {
+        consts.clear();
+        for (auto& t : *g.mutable_initializer())
+            consts[t.name()] = &t;
+    }
+
+    bool isConst(const std::string& name) const { return consts.count(name) != 0; }
+
+    // Nodes must be topologically sorted (the ONNX rule); this also rejects cycles and inputs
+    // that nothing produces, which the importer would otherwise meet half-way.
+    void checkTopology()
+    {
+        std::unordered_set<std::string> known;
+        for (const auto& kv : consts) known.insert(kv.first);
+        for (const auto& in : g.input()) known.insert(in.name());
+        known.insert("");  // an omitted optional input
+        for (const auto& n : g.node())
+        {
+            for (const auto& in : n.input())
+                if (!known.count(in))
+                    fail(what, "node '" + n.name() + "' (" + n.op_type() + ") reads '" + in +
+                                   "', which no earlier node produces (dangling input or a cycle)");
+            for (const auto& out : n.output())
+                known.insert(out);
+        }
+        for (const auto& out : g.output())
+            if (!known.count(out.name()))
+                fail(what, "graph output '" + out.name() + "' is produced by no node");
+    }
+
+    void findInput()
+    {
+        const onnx::ValueInfoProto* input = nullptr;
+        int count = 0;
+        for (const auto& in : g.input())
+            if (!isConst(in.name())) { input = &in; count++; }
+        if (count != 1)
+            fail(what, "expected one image input, the graph has " + std::to_string(count) + " (not an M-LSD model?)");
+        inputName = input->name();
+        std::vector<int64_t> d = tensorShape(*input);
+        auto isCh = [](int64_t c) { return c == 3 || c == 4; };
+        if (d.size() != 4)
+            fail(what, "input '" + inputName + "' is not a 4-D image tensor (not an M-LSD model?)");
+        if (d[0] != 1 && d[0] != -1)
+            fail(what, "input '" + inputName + "' has batch size " + std::to_string(d[0]) + "; only 1 is supported");
+        if (isCh(d[1]) && d[2] > 0 && d[3] > 0)
+        {
+            info.inputChannels = int(d[1]);
+            info.inputSize = Size(int(d[3]), int(d[2]));
+        }
+        else if (isCh(d[3]) && d[1] > 0 && d[2] > 0)
+        {
+            inputNHWC = true;
+            info.inputChannels = int(d[3]);
+            info.inputSize = Size(int(d[2]), int(d[1]));
+        }
+        else
+            fail(what, "input '" + inputName + "' must be [1,S,S,4] (NHWC), [1,4,S,S] or [1,3,S,S] (NCHW) "
+                       "with fixed sizes; the graph declares another shape (dynamic sizes are not supported)");
+        if (info.inputSize.width % 32 || info.inputSize.height % 32 ||
+            info.inputSize.width > 4096 || info.inputSize.height > 4096)
+            fail(what, "input size " + std::to_string(info.inputSize.width) + "x" + std::to_string(info.inputSize.height) +
+                       " is not a multiple of 32 up to 4096, as M-LSD's encoder needs");
+        onnx::ValueInfoProto* mut = nullptr;
+        for (auto& in : *g.mutable_input())
+            if (in.name() == inputName) mut = &in;
+        setTensorShape(*mut, {1, info.inputChannels, info.inputSize.height, info.inputSize.width});
+    }
+
+    std::vector<onnx::NodeProto*> consumers(const std::string& tensor)
+    {
+        std::vector<onnx::NodeProto*> r;
+        for (auto& n : *g.mutable_node())
+            for (const auto& in : n.input())
+                if (in == tensor) { r.push_back(&n); break; }
+        return r;
+    }
+
+    void renameInputs(const std::string& from, const std::string& to)
+    {
+        for (auto& n : *g.mutable_node())
+            for (auto& in : *n.mutable_input())
+                if (in == from) in = to;
+        for (auto& out : *g.mutable_output())
+            if (out.name() == from) out.set_name(to);
+    }
+
+    // Scalar element-wise ops commute with a transpose, so the Transpose that follows them can go.
+    void dropInputTranspose()
+    {
+        std::string cur = inputName;
+        for (int step = 0; step < 8; step++)
+        {
+            std::vector<onnx::NodeProto*> c = consumers(cur);
+            if (c.size() != 1)
+                break;
+            onnx::NodeProto* n = c[0];
+            const std::string& op = n->op_type();
+            if (op == "Transpose")
+            {
+                if (intsAttr(*n, "perm", {}) != std::vector<int64_t>{0, 3, 1, 2})
+                    break;
+                std::string out = n->output(0), in = n->input(0);
+                for (int i = 0; i < g.node_size(); i++)
+                    if (&g.node(i) == n) { g.mutable_node()->DeleteSubrange(i, 1); break; }
+                renameInputs(out, in);
+                return;
+            }
+            bool scalarOp = (op == "Mul" || op == "Sub" || op == "Add" || op == "Div") && n->input_size() == 2 &&
+                            n->input(0) == cur && isConst(n->input(1)) && elementCount(*consts[n->input(1)], what) == 1;
+            if (!scalarOp)
+                break;
+            cur = n->output(0);
+        }
+        fail(what, "NHWC input '" + inputName + "' is not followed by scalar ops and a Transpose to NCHW, "
+                   "as in the official export; this layout is not supported");
+    }
+
+    const onnx::NodeProto* producer(const std::string& tensor) const
+    {
+        for (const auto& n : g.node())
+            for (const auto& out : n.output())
+                if (out == tensor) return &n;
+        return nullptr;
+    }
+
+    // The official graph's outputs read the 16-map tensor through Slice (+ Transpose); a PyTorch
+    // export outputs that tensor itself.
+    void cutAtMapOutput()
+    {
+        std::map<std::string, const onnx::ValueInfoProto*> outs;
+        for (const auto& o : g.output()) outs[o.name()] = &o;
+        std::string mapTensor;
+        if (outs.count("offsets") && outs.count("scores"))
+        {
+            info.officialLayout = true;
+            const onnx::NodeProto* n = producer("offsets");
+            while (n && n->op_type() == "Transpose")
+                n = producer(n->input(0));
+            if (!n || n->op_type() != "Slice" || n->input_size() < 4 || !isConst(n->input(1)) || !isConst(n->input(3)))
+                fail(what, "output 'offsets' is not a channel slice of the map tensor as in the official export");
+            // Channels 8..11 (start dx, dy, end dx, dy) on NCHW axis 1.
+            std::vector<double> starts = tensorValues(*consts[n->input(1)], what);
+            std::vector<double> axes = tensorValues(*consts[n->input(3)], what);
+            bool ok = false;
+            for (size_t i = 0; i < axes.size() && i < starts.size(); i++)
+                if (axes[i] == 1 && starts[i] == 8) ok = true;
+            if (!ok)
+                fail(what, "output 'offsets' does not read channels 8..11 of the map tensor");
+            mapTensor = n->input(0);
+        }
+        else if (g.output_size() == 1)
+            mapTensor = g.output(0).name();
+        else
+            fail(what, "expected the outputs 'scores' and 'offsets' (official export) or one [1,16,S/2,S/2] "
+                       "map output (PyTorch export); not an M-LSD model?");
+        info.outputName = mapTensor;
+        g.clear_output();
+        onnx::ValueInfoProto* o = g.add_output();
+        o->set_name(mapTensor);
+        o->mutable_type()->mutable_tensor_type()->set_elem_type(onnx::TensorProto::FLOAT);
+        setTensorShape(*o, {1, 16, info.inputSize.height / 2, info.inputSize.width / 2});
+    }
+
+    // Split(const) and Concat(all const) -> initializers (the official Pad amounts).
+    void foldConstantSplitConcat()
+    {
+        auto* nodes = g.mutable_node();
+        for (int i = 0; i < nodes->size();)
+        {
+            const onnx::NodeProto& n = nodes->Get(i);
+            bool folded = false;
+            if (n.op_type() == "Split" && n.input_size() == 1 && isConst(n.input(0)))
+            {
+                const onnx::TensorProto& src = *consts[n.input(0)];
+                if (src.dims_size() != 1)
+                    fail(what, "Split of a constant that is not 1-D is not supported");
+                std::vector<double> v = tensorValues(src, what);
+                std::vector<int64_t> parts = intsAttr(n, "split", {});
+                if (parts.empty())
+                    parts.assign(n.output_size(), int64_t(v.size()) / std::max(1, n.output_size()));
+                size_t off = 0;
+                if (int(parts.size()) != n.output_size())
+                    fail(what, "Split node '" + n.name() + "' has inconsistent parts");
+                for (int k = 0; k < n.output_size(); k++)
+                {
+                    if (parts[k] < 0 || off + size_t(parts[k]) > v.size())
+                        fail(what, "Split node '" + n.name() + "' splits past its input");
+                    *g.add_initializer() = makeTensor(n.output(k), src.data_type(),
+                                                      std::vector<double>(v.begin() + off, v.begin() + off + parts[k]));
+                    off += size_t(parts[k]);
+                }
+                folded = true;
+            }
+            else if (n.op_type() == "Concat" && n.input_size() > 0)
+            {
+                bool allConst = true;
+                for (const auto& in : n.input()) allConst = allConst && isConst(in);
+                if (allConst)
+                {
+                    std::vector<double> v;
+                    int type = consts[n.input(0)]->data_type();
+                    for (const auto& in : n.input())
+                    {
+                        if (consts[in]->dims_size() != 1)
+                            { allConst = false; break; }
+                        std::vector<double> part = tensorValues(*consts[in], what);
+                        v.insert(v.end(), part.begin(), part.end());
+                    }
+                    if (allConst)
+                    {
+                        *g.add_initializer() = makeTensor(n.output(0), type, v);
+                        folded = true;
+                    }
+                }
+            }
+            if (folded)
+            {
+                nodes->DeleteSubrange(i, 1);
+                indexConstants();
+            }
+            else
+                i++;
+        }
+    }
+
+    void clipInputsToAttributes()
+    {
+        for (auto& n : *g.mutable_node())
+        {
+            if (n.op_type() != "Clip" || n.input_size() < 2)
+                continue;
+            const char* names[] = {"", "min", "max"};
+            for (int k = 1; k < n.input_size(); k++)
+            {
+                if (n.input(k).empty())
+                    continue;
+                if (!isConst(n.input(k)))
+                    fail(what, "Clip node '" + n.name() + "' has a computed bound; not supported");
+                std::vector<double> v = tensorValues(*consts[n.input(k)], what);
+                if (v.size() != 1)
+                    fail(what, "Clip node '" + n.name() + "' has a non-scalar bound");
+                onnx::AttributeProto* a = n.add_attribute();
+                a->set_name(names[k]);
+                a->set_type(onnx::AttributeProto::FLOAT);
+                a->set_f(float(v[0]));
+            }
+            n.mutable_input()->DeleteSubrange(1, n.input_size() - 1);
+        }
+    }
+
+    // Spatial size (height, width) of every NCHW tensor, from the input through the ops that
+    // change it; enough to turn Resize target sizes into scale factors.
+    std::unordered_map<std::string, std::pair<int64_t, int64_t>> spatialSizes()
+    {
+        std::unordered_map<std::string, std::pair<int64_t, int64_t>> hw;
+        hw[inputName] = std::make_pair(int64_t(info.inputSize.height), int64_t(info.inputSize.width));
+        for (const auto& n : g.node())
+        {
+            if (n.input_size() == 0 || n.output_size() == 0 || !hw.count(n.input(0)))
+                continue;
+            std::pair<int64_t, int64_t> s = hw[n.input(0)];
+            const std::string& op = n.op_type();
+            if (op == "Conv" || op == "MaxPool" || op == "AveragePool")
+            {
+                std::vector<int64_t> k = intsAttr(n, "kernel_shape", {});
+                if (k.empty() && op == "Conv" && n.input_size() > 1 && isConst(n.input(1)) && consts[n.input(1)]->dims_size() == 4)
+                    k = {consts[n.input(1)]->dims(2), consts[n.input(1)]->dims(3)};
+                if (k.size() != 2)
+                    continue;
+                std::vector<int64_t> st = intsAttr(n, "strides", {1, 1}), dl = intsAttr(n, "dilations", {1, 1});
+                std::vector<int64_t> p = intsAttr(n, "pads", {0, 0, 0, 0});
+                const onnx::AttributeProto* ap = findAttr(n, "auto_pad");
+                bool same = ap && (ap->s() == "SAME_UPPER" || ap->s() == "SAME_LOWER");
+                if (st.size() != 2 || dl.size() != 2 || p.size() != 4 || st[0] <= 0 || st[1] <= 0)
+                    continue;
+                if (same)
+                    s = std::make_pair((s.first + st[0] - 1) / st[0], (s.second + st[1] - 1) / st[1]);
+                else
+                    s = std::make_pair((s.first + p[0] + p[2] - dl[0] * (k[0] - 1) - 1) / st[0] + 1,
+                                       (s.second + p[1] + p[3] - dl[1] * (k[1] - 1) - 1) / st[1] + 1);
+            }
+            else if (op == "Pad" && n.input_size() > 1 && isConst(n.input(1)))
+            {
+                std::vector<double> p = tensorValues(*consts[n.input(1)], what);
+                if (p.size() == 8)
+                    s = std::make_pair(s.first + int64_t(p[2] + p[6]), s.second + int64_t(p[3] + p[7]));
+            }
+            else if (op == "Resize" || op == "Upsample")
+            {
+                const std::string& sc = n.input_size() > 2 ? n.input(2) : (op == "Upsample" && n.input_size() > 1 ? n.input(1) : std::string());
+                if (!sc.empty() && isConst(sc))
+                {
+                    std::vector<double> f = tensorValues(*consts[sc], what);
+                    if (f.size() == 4)
+                        s = std::make_pair(int64_t(std::floor(s.first * f[2])), int64_t(std::floor(s.second * f[3])));
+                }
+                else if (n.input_size() > 3 && isConst(n.input(3)))
+                {
+                    std::vector<double> f = tensorValues(*consts[n.input(3)], what);
+                    if (f.size() == 4)
+                        s = std::make_pair(int64_t(f[2]), int64_t(f[3]));
+                }
+            }
+            else if (op == "Shape" || op == "Transpose" || op == "Reshape" || op == "Flatten" || op == "Slice")
+                continue;  // not a plain NCHW map any more (or not one we follow)
+            for (const auto& out : n.output())
+                hw[out] = s;
+        }
+        return hw;
+    }
+
+    // Resize(X, roi, _, sizes = Concat(Slice(Shape(X), 0, 2), hw)) -> Resize(X, roi, scales).
+    void resizeSizesToScales()
+    {
+        for (int i = 0; i < g.node_size(); i++)
+        {
+            onnx::NodeProto& n = *g.mutable_node(i);
+            if (n.op_type() != "Resize" || n.input_size() < 4 || n.input(3).empty() || isConst(n.input(3)))
+                continue;
+            const onnx::NodeProto* concat = producer(n.input(3));
+            if (!concat || concat->op_type() != "Concat" || concat->input_size() != 2 || !isConst(concat->input(1)))
+                fail(what, "Resize node '" + n.name() + "' computes its sizes in a way the loader does not know");
+            const onnx::NodeProto* slice = producer(concat->input(0));
+            const onnx::NodeProto* shape = slice && slice->op_type() == "Slice" ? producer(slice->input(0)) : nullptr;
+            if (!shape || shape->op_type() != "Shape" || shape->input(0) != n.input(0))
+                fail(what, "Resize node '" + n.name() + "' takes sizes that are not its input's N, C and a constant H, W");
+            std::vector<double> target = tensorValues(*consts[concat->input(1)], what);
+            auto hw = spatialSizes();
+            if (target.size() != 2 || !hw.count(n.input(0)))
+                fail(what, "cannot tell the input size of Resize node '" + n.name() + "'");
+            std::pair<int64_t, int64_t> src = hw[n.input(0)];
+            if (src.first <= 0 || src.second <= 0)
+                fail(what, "Resize node '" + n.name() + "' has an empty input");
+            std::string scalesName = n.name() + "/mlsd_scales";
+            *g.add_initializer() = makeTensor(scalesName, onnx::TensorProto::FLOAT,
+                                              {1.0, 1.0, target[0] / double(src.first), target[1] / double(src.second)});
+            if (n.input(1).empty() || !isConst(n.input(1)))
+            {
+                std::string roiName = n.name() + "/mlsd_roi";
+                *g.add_initializer() = makeTensor(roiName, onnx::TensorProto::FLOAT, {});
+                n.set_input(1, roiName);
+            }
+            n.set_input(2, scalesName);
+            n.mutable_input()->DeleteSubrange(3, n.input_size() - 3);
+            indexConstants();
+        }
+    }
+
+    // Keep only the nodes the output depends on, and the initializers they read.
+    void prune()
+    {
+        std::unordered_set<std::string> live;
+        for (const auto& o : g.output()) live.insert(o.name());
+        std::vector<bool> keep(g.node_size(), false);
+        for (int i = g.node_size() - 1; i >= 0; i--)
+        {
+            const onnx::NodeProto& n = g.node(i);
+            bool needed = false;
+            for (const auto& out : n.output()) needed = needed || live.count(out);
+            if (!needed) continue;
+            keep[i] = true;
+            for (const auto& in : n.input()) live.insert(in);
+        }
+        google::protobuf::RepeatedPtrField<onnx::NodeProto> kept;
+        for (int i = 0; i < g.node_size(); i++)
+            if (keep[i]) kept.Add()->Swap(g.mutable_node(i));
+        g.mutable_node()->Swap(&kept);
+
+        google::protobuf::RepeatedPtrField<onnx::TensorProto> inits;
+        for (auto& t : *g.mutable_initializer())
+            if (live.count(t.name())) inits.Add()->Swap(&t);
+        g.mutable_initializer()->Swap(&inits);
+        // Initializers listed as graph inputs (older exporters) go with them.
+        google::protobuf::RepeatedPtrField<onnx::ValueInfoProto> ins;
+        for (auto& in : *g.mutable_input())
+            if (in.name() == inputName || live.count(in.name())) ins.Add()->Swap(&in);
+        g.mutable_input()->Swap(&ins);
+        indexConstants();
+        if (g.node_size() == 0)
+            fail(what, "no node computes the map output");
+    }
+
+    // The variant is told by size: M-LSD-tiny has ~0.6M weights, M-LSD ~1.5M (BN folded).
+    void countWeights()
+    {
+        int64_t total = 0;
+        for (const auto& n : g.node())
+            if (n.op_type() == "Conv")
+                for (int k = 1; k < n.input_size(); k++)
+                    if (isConst(n.input(k)))
+                        total += elementCount(*consts[n.input(k)], what);
+        info.weightCount = total;
+        info.variant = total > 1000000 ? "large" : "tiny";
+    }
+};
+
+} // namespace
+
+ModelInfo normalizeGraph(onnx::ModelProto& model, const std::string& what)
+{
+    CV_TRACE_FUNCTION();
+    return Normalizer(model, what).run();
+}
+
+}}} // namespace cv::mlsd::detail

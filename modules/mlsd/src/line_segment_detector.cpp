@@ -1,0 +1,137 @@
+// This file is part of the mlsd module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+
+// The detector: pre-processing -> cv::dnn forward -> decoding, behind cv::LineSegmentDetector.
+
+#include "precomp.hpp"
+
+namespace cv {
+namespace mlsd {
+
+LineSegmentDetector::Params::Params()
+    : scoreThreshold(0.10f), lengthThreshold(40.f), topK(200), clipToImage(true),
+      backend(dnn::DNN_BACKEND_OPENCV), target(dnn::DNN_TARGET_CPU)
+{
+}
+
+void LineSegmentDetector::Params::read(const FileNode& fn)
+{
+    if (fn.empty())
+        return;
+    if (!fn["scoreThreshold"].empty()) fn["scoreThreshold"] >> scoreThreshold;
+    if (!fn["lengthThreshold"].empty()) fn["lengthThreshold"] >> lengthThreshold;
+    if (!fn["topK"].empty()) fn["topK"] >> topK;
+    if (!fn["clipToImage"].empty()) { int v = 0; fn["clipToImage"] >> v; clipToImage = v != 0; }
+    if (!fn["backend"].empty()) fn["backend"] >> backend;
+    if (!fn["target"].empty()) fn["target"] >> target;
+}
+
+void LineSegmentDetector::Params::write(FileStorage& fs) const
+{
+    fs << "scoreThreshold" << scoreThreshold;
+    fs << "lengthThreshold" << lengthThreshold;
+    fs << "topK" << topK;
+    fs << "clipToImage" << int(clipToImage);
+    fs << "backend" << backend;
+    fs << "target" << target;
+}
+
+namespace {
+
+class LineSegmentDetectorImpl CV_FINAL : public LineSegmentDetector
+{
+public:
+    LineSegmentDetectorImpl(const String& model, const Params& p)
+    {
+        detail::checkDetectorParams(p);
+        net = detail::loadModel(model, info);
+        applyParams(p);
+        // drawSegments/compareSegments are imgproc's own, so that they behave identically.
+        classical = cv::createLineSegmentDetector();
+    }
+
+    void detect(InputArray image, OutputArray lines, OutputArray width, OutputArray prec, OutputArray nfa) CV_OVERRIDE
+    {
+        CV_TRACE_FUNCTION();
+        Mat scores;
+        run(image, lines, scores);
+        const int n = scores.cols;
+        if (width.needed()) Mat(1, n, CV_32F, Scalar(1.0)).copyTo(width);
+        if (prec.needed()) Mat(1, n, CV_32F, Scalar(0.0)).copyTo(prec);
+        if (nfa.needed()) scores.copyTo(nfa);
+    }
+
+    void detectWithScores(InputArray image, OutputArray lines, OutputArray scores) CV_OVERRIDE
+    {
+        CV_TRACE_FUNCTION();
+        Mat s;
+        run(image, lines, s);
+        if (scores.needed()) s.copyTo(scores);
+    }
+
+    void drawSegments(InputOutputArray image, InputArray lines) CV_OVERRIDE
+    {
+        classical->drawSegments(image, lines);
+    }
+
+    int compareSegments(const Size& size, InputArray lines1, InputArray lines2, InputOutputArray image) CV_OVERRIDE
+    {
+        return classical->compareSegments(size, lines1, lines2, image);
+    }
+
+    Params getParams() const CV_OVERRIDE
+    {
+        std::lock_guard<std::mutex> lock(mutex);
+        return params;
+    }
+
+    void setParams(const Params& p) CV_OVERRIDE
+    {
+        detail::checkDetectorParams(p);
+        std::lock_guard<std::mutex> lock(mutex);
+        applyParams(p);
+    }
+
+    Size getInputSize() const CV_OVERRIDE { return info.inputSize; }
+    String getModelVariant() const CV_OVERRIDE { return info.variant; }
+
+private:
+    void applyParams(const Params& p)
+    {
+        if (p.backend != params.backend || !configured)
+            net.setPreferableBackend(p.backend);
+        if (p.target != params.target || !configured)
+            net.setPreferableTarget(p.target);
+        params = p;
+        configured = true;
+    }
+
+    void run(InputArray image, OutputArray lines, Mat& scores)
+    {
+        // cv::dnn::Net::forward is not reentrant: one call at a time per detector.
+        std::lock_guard<std::mutex> lock(mutex);
+        const Size imageSize = image.size();
+        detail::makeInputBlob(image, info.inputSize, info.inputChannels, blob);
+        net.setInput(blob);
+        Mat maps = net.forward(info.outputName);
+        decodeSegments(maps, info.inputSize, imageSize, params, lines, scores);
+    }
+
+    mutable std::mutex mutex;
+    dnn::Net net;
+    detail::ModelInfo info;
+    Params params;
+    bool configured = false;
+    Mat blob;
+    Ptr<cv::LineSegmentDetector> classical;
+};
+
+} // namespace
+
+Ptr<LineSegmentDetector> createLineSegmentDetector(const String& model, const LineSegmentDetector::Params& params)
+{
+    CV_TRACE_FUNCTION();
+    return makePtr<LineSegmentDetectorImpl>(model, params);
+}
+
+}} // namespace cv::mlsd

@@ -1,0 +1,55 @@
+// This file is part of the mlsd module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+
+// The stages behind cv::mlsd::LineSegmentDetector, one file each:
+//   model_loading.cpp       ONNX file -> normalised graph -> cv::dnn::Net
+//   graph_normalization.cpp the in-memory rewrites that OpenCV 4.6's importer needs
+//   preprocessing.cpp       image -> network input blob
+//   decoding.cpp            network output maps -> segments (public: cv::mlsd::decodeSegments)
+//   line_segment_detector.cpp  the detector that ties them together
+
+#ifndef OPENCV_MLSD_STAGES_HPP
+#define OPENCV_MLSD_STAGES_HPP
+
+#include "opencv2/mlsd.hpp"
+#include <string>
+#include <vector>
+
+namespace onnx { class ModelProto; }
+
+namespace cv {
+namespace mlsd {
+namespace detail {
+
+//! What the loader learnt from the graph.
+struct ModelInfo
+{
+    Size inputSize;          //!< network input, width x height (S x S for the released models)
+    int inputChannels = 0;   //!< 4 (RGB + ones, as the official models) or 3 (RGB)
+    bool officialLayout = false;  //!< tf2onnx export (NHWC input, "scores"/"offsets" outputs)
+    int64_t weightCount = 0; //!< number of convolution weights and biases
+    std::string variant;     //!< "tiny" or "large"
+    std::string outputName;  //!< graph output holding the 16 maps, [1,16,H/2,W/2]
+};
+
+//! Rewrites @p model in place into a graph OpenCV 4.6's ONNX importer maps layer by layer,
+//! with NCHW input [1,C,H,W] and the single output [1,16,H/2,W/2]. Throws cv::Exception
+//! (StsBadArg, naming @p what) when the graph is not one it knows how to treat.
+ModelInfo normalizeGraph(onnx::ModelProto& model, const std::string& what);
+
+//! Reads, parses, normalises and imports @p path into a ready cv::dnn::Net.
+dnn::Net loadModel(const std::string& path, ModelInfo& info);
+
+//! Same, from bytes already in memory; @p what names them in error messages.
+dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string& what, ModelInfo& info);
+
+//! Throws cv::Exception (StsOutOfRange) naming the first field of @p p out of its range.
+void checkDetectorParams(const LineSegmentDetector::Params& p);
+
+//! Image (CV_8UC1/3/4, any size) -> float blob [1, channels, inputSize.height, inputSize.width],
+//! RGB(+ones) in 0..255, resized with INTER_AREA like the official pipeline.
+void makeInputBlob(InputArray image, Size inputSize, int channels, Mat& blob);
+
+}}} // namespace cv::mlsd::detail
+
+#endif

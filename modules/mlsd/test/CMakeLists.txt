@@ -1,0 +1,18 @@
+# Standalone test suite (plain GoogleTest). Inside an OpenCV tree ocv_define_module builds the
+# same sources against opencv_ts instead.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB mlsd_test_srcs "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+add_executable(opencv_test_mlsd ${mlsd_test_srcs})
+target_link_libraries(opencv_test_mlsd PRIVATE opencv_mlsd opencv_imgcodecs onnx_proto GTest::GTest)
+target_compile_definitions(opencv_test_mlsd PRIVATE
+  MLSD_TEST_DATA_DEFAULT="${MLSD_TEST_DATA_PATH}"
+  MLSD_MODELS_DEFAULT="${MLSD_MODELS_DIR}")
+gtest_discover_tests(opencv_test_mlsd DISCOVERY_TIMEOUT 60)
+
+if(TARGET mlsd_detect)
+  add_test(NAME Mlsd_Cli.detect_building
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_smoke.sh $<TARGET_FILE:mlsd_detect>
+                   ${MLSD_MODELS_DIR} ${MLSD_TEST_DATA_PATH})
+endif()

@@ -1,0 +1,195 @@
+// This file is part of the mlsd module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+
+// Decoding on hand-built maps, where the right answer is obvious.
+
+#include "test_precomp.hpp"
+
+namespace opencv_test { namespace {
+
+typedef cv::mlsd::LineSegmentDetector::Params Params;
+
+// A 1 x 16 x h x w blob whose centre map is -20 (sigmoid ~ 0) everywhere.
+Mat emptyMaps(int h, int w)
+{
+    const int sz[] = {1, 16, h, w};
+    Mat m(4, sz, CV_32F, Scalar(0));
+    Mat(h, w, CV_32F, m.ptr<float>(0, 7)).setTo(-20.f);
+    return m;
+}
+
+void setCentre(Mat& m, int x, int y, float logit, float dxs, float dys, float dxe, float dye)
+{
+    m.ptr<float>(0, 7)[y * m.size[3] + x] = logit;
+    m.ptr<float>(0, 8)[y * m.size[3] + x] = dxs;
+    m.ptr<float>(0, 9)[y * m.size[3] + x] = dys;
+    m.ptr<float>(0, 10)[y * m.size[3] + x] = dxe;
+    m.ptr<float>(0, 11)[y * m.size[3] + x] = dye;
+}
+
+Params noLength()
+{
+    Params p;
+    p.lengthThreshold = 0.f;
+    p.clipToImage = false;
+    return p;
+}
+
+void decode(const Mat& maps, const Params& p, std::vector<Vec4f>& lines, std::vector<float>& scores,
+            Size image = Size(32, 32))
+{
+    cv::mlsd::decodeSegments(maps, Size(32, 32), image, p, lines, scores);
+}
+
+TEST(Mlsd_Decode, single_centre_gives_start_and_end_in_input_pixels)
+{
+    Mat m = emptyMaps(16, 16);
+    setCentre(m, 5, 4, 3.f, -6.f, 0.5f, 6.f, -0.5f);
+    std::vector<Vec4f> lines; std::vector<float> scores;
+    decode(m, noLength(), lines, scores);
+    ASSERT_EQ(lines.size(), 1u);
+    // map cell (5, 4) + displacement, times 2 (map -> 32 px input), image = input.
+    EXPECT_NEAR(lines[0][0], -2.f, 1e-5);
+    EXPECT_NEAR(lines[0][1], 9.f, 1e-5);
+    EXPECT_NEAR(lines[0][2], 22.f, 1e-5);
+    EXPECT_NEAR(lines[0][3], 7.f, 1e-5);
+    EXPECT_NEAR(scores[0], 1.f / (1.f + std::exp(-3.f)), 1e-6);
+}
+
+TEST(Mlsd_Decode, nms_suppresses_a_lower_neighbour)
+{
+    Mat m = emptyMaps(16, 16);
+    setCentre(m, 5, 5, 2.f, -4, 0, 4, 0);
+    setCentre(m, 6, 6, 1.9f, -4, 0, 4, 0);   // diagonal neighbour: suppressed
+    setCentre(m, 8, 5, 1.5f, -4, 0, 4, 0);   // two cells away: survives
+    std::vector<Vec4f> lines; std::vector<float> scores;
+    decode(m, noLength(), lines, scores);
+    ASSERT_EQ(lines.size(), 2u);
+    EXPECT_NEAR(lines[0][1], 10.f, 1e-5);
+    EXPECT_NEAR(lines[1][0], 8.f, 1e-5);   // (8 - 4) * 2
+}
+
+TEST(Mlsd_Decode, nms_plateau_keeps_every_tied_cell_lower_index_first)
+{
+    Mat m = emptyMaps(16, 16);
+    setCentre(m, 7, 3, 2.f, 0, -3, 0, 3);
+    setCentre(m, 6, 3, 2.f, 0, -4, 0, 4);
+    std::vector<Vec4f> lines; std::vector<float> scores;
+    decode(m, noLength(), lines, scores);
+    ASSERT_EQ(lines.size(), 2u);
+    EXPECT_NEAR(lines[0][0], 12.f, 1e-5);  // cell (6,3) has the lower row-major index
+    EXPECT_NEAR(lines[1][0], 14.f, 1e-5);
+    EXPECT_EQ(scores[0], scores[1]);
+}
+
+TEST(Mlsd_Decode, score_threshold_is_strict)
+{
+    Mat m = emptyMaps(16, 16);
+    setCentre(m, 4, 4, 0.f, -4, 0, 4, 0);  // sigmoid(0) = 0.5 exactly
+    std::vector<Vec4f> lines; std::vector<float> scores;
+    Params p = noLength();
+    p.scoreThreshold = 0.5f;
+    decode(m, p, lines, scores);
+    EXPECT_EQ(lines.size(), 0u);
+    p.scoreThreshold = 0.49f;
+    decode(m, p, lines, scores);
+    EXPECT_EQ(lines.size(), 1u);
+}
+
+TEST(Mlsd_Decode, length_threshold_is_strict_and_in_input_pixels)
+{
+    Mat m = emptyMaps(16, 16);
+    setCentre(m, 8, 8, 2.f, -3, -4, 3, 4);  // 10 map px = 20 input px
+    std::vector<Vec4f> lines; std::vector<float> scores;
+    Params p = noLength();
+    p.lengthThreshold = 20.f;
+    decode(m, p, lines, scores);
+    EXPECT_EQ(lines.size(), 0u);
+    p.lengthThreshold = 19.9f;
+    decode(m, p, lines, scores);
+    EXPECT_EQ(lines.size(), 1u);
+}
+
+TEST(Mlsd_Decode, top_k_cuts_before_thresholds)
+{
+    Mat m = emptyMaps(16, 16);
+    setCentre(m, 1, 1, 4.f, 0, 0, 0, 0.5f);  // best two: too short
+    setCentre(m, 4, 1, 3.f, 0, 0, 0, 0.5f);
+    setCentre(m, 7, 1, 2.f, -5, 0, 5, 0);
+    setCentre(m, 10, 1, 1.f, -5, 0, 5, 0);
+    std::vector<Vec4f> lines; std::vector<float> scores;
+    Params p = noLength();
+    p.lengthThreshold = 4.f;
+    p.topK = 2;
+    decode(m, p, lines, scores);
+    EXPECT_EQ(lines.size(), 0u);
+    p.topK = 3;
+    decode(m, p, lines, scores);
+    ASSERT_EQ(lines.size(), 1u);
+    EXPECT_NEAR(lines[0][0], 4.f, 1e-5);
+    p.topK = 200;
+    decode(m, p, lines, scores);
+    ASSERT_EQ(lines.size(), 2u);
+    EXPECT_GT(scores[0], scores[1]);
+}
+
+TEST(Mlsd_Decode, scales_each_axis_to_a_non_square_image)
+{
+    Mat m = emptyMaps(16, 16);
+    setCentre(m, 4, 8, 2.f, -2, -1, 2, 1);
+    std::vector<Vec4f> lines; std::vector<float> scores;
+    decode(m, noLength(), lines, scores, Size(320, 64));  // x * 10, y * 2 from the 32 px input
+    ASSERT_EQ(lines.size(), 1u);
+    EXPECT_NEAR(lines[0][0], 2 * 2 * 10.f, 1e-4);
+    EXPECT_NEAR(lines[0][1], 7 * 2 * 2.f, 1e-4);
+    EXPECT_NEAR(lines[0][2], 6 * 2 * 10.f, 1e-4);
+    EXPECT_NEAR(lines[0][3], 9 * 2 * 2.f, 1e-4);
+}
+
+TEST(Mlsd_Decode, clipping_keeps_the_inside_part_and_drops_outside_segments)
+{
+    Mat m = emptyMaps(16, 16);
+    setCentre(m, 1, 4, 3.f, -6.f, 0, 6.f, 0);       // crosses x = 0
+    setCentre(m, 14, 14, 2.f, 4.f, 4.f, 8.f, 8.f);   // wholly outside (beyond x, y = 32)
+    std::vector<Vec4f> lines; std::vector<float> scores;
+    Params p = noLength();
+    decode(m, p, lines, scores);
+    ASSERT_EQ(lines.size(), 2u);
+    EXPECT_NEAR(lines[0][0], -10.f, 1e-5);
+    p.clipToImage = true;
+    decode(m, p, lines, scores);
+    ASSERT_EQ(lines.size(), 1u);
+    EXPECT_NEAR(lines[0][0], 0.f, 1e-5);
+    EXPECT_NEAR(lines[0][1], 8.f, 1e-5);
+    EXPECT_NEAR(lines[0][2], 14.f, 1e-5);
+    EXPECT_NEAR(lines[0][3], 8.f, 1e-5);
+}
+
+TEST(Mlsd_Decode, vec4i_output_is_rounded)
+{
+    Mat m = emptyMaps(16, 16);
+    setCentre(m, 5, 5, 3.f, -2.2f, 0.3f, 2.2f, -0.3f);
+    std::vector<Vec4i> lines;
+    cv::mlsd::decodeSegments(m, Size(32, 32), Size(32, 32), noLength(), lines);
+    ASSERT_EQ(lines.size(), 1u);
+    EXPECT_EQ(lines[0], Vec4i(6, 11, 14, 9));  // 5.6, 10.6, 14.4, 9.4
+}
+
+TEST(Mlsd_Decode, rejects_bad_maps_and_params)
+{
+    std::vector<Vec4f> lines;
+    Params p;
+    EXPECT_THROW(cv::mlsd::decodeSegments(Mat(16, 16, CV_32F), Size(32, 32), Size(32, 32), p, lines), cv::Exception);
+    Mat m = emptyMaps(16, 16);
+    EXPECT_THROW(cv::mlsd::decodeSegments(m, Size(0, 32), Size(32, 32), p, lines), cv::Exception);
+    p.topK = 0;
+    EXPECT_THROW(cv::mlsd::decodeSegments(m, Size(32, 32), Size(32, 32), p, lines), cv::Exception);
+    p = Params();
+    p.scoreThreshold = 1.5f;
+    EXPECT_THROW(cv::mlsd::decodeSegments(m, Size(32, 32), Size(32, 32), p, lines), cv::Exception);
+    p = Params();
+    p.lengthThreshold = std::nanf("");
+    EXPECT_THROW(cv::mlsd::decodeSegments(m, Size(32, 32), Size(32, 32), p, lines), cv::Exception);
+}
+
+}} // namespace

@@ -1,0 +1,204 @@
+// This file is part of the mlsd module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+
+// The detector as a user meets it: behind cv::Ptr<cv::LineSegmentDetector>, with the input
+// types LSD takes, its outputs, and its settings.
+
+#include "test_precomp.hpp"
+
+#include <cstdio>
+#include <fstream>
+
+namespace opencv_test { namespace {
+
+typedef cv::mlsd::LineSegmentDetector::Params Params;
+
+std::string tinyModel() { return findModel("mlsd_320x320_tiny.onnx"); }
+
+Mat buildingImage() { return imread(findDataFile("images/building.jpg"), IMREAD_COLOR); }
+
+void expectSameLines(const std::vector<Vec4f>& a, const std::vector<Vec4f>& b, const char* what)
+{
+    ASSERT_EQ(a.size(), b.size()) << what;
+    for (size_t i = 0; i < a.size(); i++)
+        EXPECT_EQ(a[i], b[i]) << what << " segment " << i;
+}
+
+TEST(Mlsd_Detector, works_behind_cv_LineSegmentDetector)
+{
+    Ptr<cv::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(tinyModel());
+    Mat img = buildingImage(), gray;
+    cvtColor(img, gray, COLOR_BGR2GRAY);
+    std::vector<Vec4f> lines;
+    lsd->detect(gray, lines);
+    EXPECT_GT(lines.size(), 20u);
+    Mat width, prec, nfa;
+    std::vector<Vec4f> again;
+    lsd->detect(gray, again, width, prec, nfa);
+    expectSameLines(lines, again, "second call");
+    ASSERT_EQ(width.total(), lines.size());
+    ASSERT_EQ(prec.total(), lines.size());
+    ASSERT_EQ(nfa.total(), lines.size());
+    for (int i = 0; i < nfa.cols; i++)
+    {
+        EXPECT_EQ(width.at<float>(i), 1.f);
+        EXPECT_EQ(prec.at<float>(i), 0.f);
+        EXPECT_GT(nfa.at<float>(i), 0.1f);
+        EXPECT_LT(nfa.at<float>(i), 1.f);
+        if (i) EXPECT_LE(nfa.at<float>(i), nfa.at<float>(i - 1));  // best first
+    }
+    // drawSegments and compareSegments are imgproc's.
+    Mat ours = img.clone(), theirs = img.clone();
+    lsd->drawSegments(ours, lines);
+    cv::createLineSegmentDetector()->drawSegments(theirs, lines);
+    EXPECT_EQ(cv::norm(ours, theirs, NORM_INF), 0.0);
+    EXPECT_EQ(lsd->compareSegments(img.size(), lines, lines), 0);
+}
+
+TEST(Mlsd_Detector, gray_bgra_and_roi_give_the_lines_of_the_equivalent_bgr)
+{
+    Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(tinyModel());
+    Mat img = buildingImage(), gray, grayBgr, bgra;
+    cvtColor(img, gray, COLOR_BGR2GRAY);
+    cvtColor(gray, grayBgr, COLOR_GRAY2BGR);
+    cvtColor(img, bgra, COLOR_BGR2BGRA);
+    bgra.forEach<Vec4b>([](Vec4b& p, const int*) { p[3] = uchar(p[0] ^ 0x5a); });  // alpha must not matter
+
+    std::vector<Vec4f> fromGray, fromGrayBgr, fromBgr, fromBgra, fromRoi, fromRoiCopy;
+    lsd->detect(gray, fromGray);
+    lsd->detect(grayBgr, fromGrayBgr);
+    lsd->detect(img, fromBgr);
+    lsd->detect(bgra, fromBgra);
+    expectSameLines(fromGray, fromGrayBgr, "gray vs its BGR");
+    expectSameLines(fromBgra, fromBgr, "BGRA vs BGR");
+
+    Mat roi = img(Rect(100, 50, 500, 400));
+    ASSERT_FALSE(roi.isContinuous());
+    lsd->detect(roi, fromRoi);
+    lsd->detect(roi.clone(), fromRoiCopy);
+    expectSameLines(fromRoi, fromRoiCopy, "ROI vs its copy");
+    EXPECT_FALSE(fromRoi.empty());
+}
+
+TEST(Mlsd_Detector, outputs_mat_vec4i_and_scores)
+{
+    Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(tinyModel());
+    Mat img = buildingImage();
+    std::vector<Vec4f> lines;
+    std::vector<Vec4i> linesInt;
+    Mat linesMat;
+    std::vector<float> scores;
+    lsd->detectWithScores(img, lines, scores);
+    lsd->detect(img, linesInt);
+    lsd->detect(img, linesMat);
+    ASSERT_EQ(scores.size(), lines.size());
+    ASSERT_EQ(linesInt.size(), lines.size());
+    EXPECT_EQ(linesMat.type(), CV_32FC4);
+    ASSERT_EQ(linesMat.total(), lines.size());
+    for (size_t i = 0; i < lines.size(); i++)
+    {
+        EXPECT_EQ(linesMat.at<Vec4f>(int(i)), lines[i]);
+        for (int k = 0; k < 4; k++)
+            EXPECT_EQ(linesInt[i][k], cvRound(lines[i][k]));
+    }
+}
+
+TEST(Mlsd_Detector, clipping_keeps_segments_inside_the_image)
+{
+    Mat img = buildingImage();
+    Params p;
+    p.clipToImage = false;
+    Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(findModel("mlsd_512x512_large.onnx"), p);
+    std::vector<Vec4f> raw, clipped;
+    lsd->detect(img, raw);
+    p.clipToImage = true;
+    lsd->setParams(p);
+    lsd->detect(img, clipped);
+    int outside = 0;
+    for (const Vec4f& s : raw)
+        outside += (std::min(s[0], s[2]) < 0 || std::min(s[1], s[3]) < 0 || std::max(s[0], s[2]) > img.cols ||
+                    std::max(s[1], s[3]) > img.rows);
+    std::printf("[ clip ] building.jpg 512 large: %zu raw segments, %d reach outside the image\n", raw.size(), outside);
+    EXPECT_LE(clipped.size(), raw.size());
+    for (const Vec4f& s : clipped)
+    {
+        EXPECT_GE(std::min(s[0], s[2]), 0.f);
+        EXPECT_GE(std::min(s[1], s[3]), 0.f);
+        EXPECT_LE(std::max(s[0], s[2]), float(img.cols));
+        EXPECT_LE(std::max(s[1], s[3]), float(img.rows));
+    }
+}
+
+TEST(Mlsd_Detector, reads_input_size_and_variant_from_the_graph)
+{
+    // A 320 tiny model under a 512 large name: the graph, not the name, decides.
+    const std::string misleading = tempFile("_mlsd_512x512_large.onnx");
+    {
+        std::ifstream in(tinyModel(), std::ios::binary);
+        std::ofstream out(misleading, std::ios::binary);
+        out << in.rdbuf();
+    }
+    Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(misleading);
+    EXPECT_EQ(lsd->getInputSize(), Size(320, 320));
+    EXPECT_EQ(lsd->getModelVariant(), "tiny");
+    std::remove(misleading.c_str());
+
+    Ptr<cv::mlsd::LineSegmentDetector> large = cv::mlsd::createLineSegmentDetector(findModel("mlsd_512x512_large.onnx"));
+    EXPECT_EQ(large->getInputSize(), Size(512, 512));
+    EXPECT_EQ(large->getModelVariant(), "large");
+}
+
+TEST(Mlsd_Detector, thresholds_change_the_result_as_documented)
+{
+    Mat img = buildingImage();
+    Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(tinyModel());
+    std::vector<Vec4f> base, strict, fewer;
+    std::vector<float> scores;
+    lsd->detect(img, base);
+    Params p = lsd->getParams();
+    p.scoreThreshold = 0.5f;
+    lsd->setParams(p);
+    lsd->detectWithScores(img, strict, scores);
+    EXPECT_LT(strict.size(), base.size());
+    for (float s : scores) EXPECT_GT(s, 0.5f);
+    p = Params();
+    p.topK = 10;
+    lsd->setParams(p);
+    lsd->detect(img, fewer);
+    EXPECT_LE(fewer.size(), 10u);
+    p.topK = -1;
+    EXPECT_THROW(lsd->setParams(p), cv::Exception);
+    EXPECT_EQ(lsd->getParams().topK, 10);  // a refused setting leaves the old one
+}
+
+TEST(Mlsd_Params, write_then_read_round_trips)
+{
+    Params p;
+    p.scoreThreshold = 0.25f;
+    p.lengthThreshold = 12.5f;
+    p.topK = 77;
+    p.clipToImage = false;
+    p.backend = cv::dnn::DNN_BACKEND_OPENCV;
+    p.target = cv::dnn::DNN_TARGET_CPU;
+    FileStorage out(".yml", FileStorage::WRITE | FileStorage::MEMORY);
+    out << "params" << "{";
+    p.write(out);
+    out << "}";
+    const std::string text = out.releaseAndGetString();
+    FileStorage in(text, FileStorage::READ | FileStorage::MEMORY);
+    Params q;
+    q.read(in["params"]);
+    EXPECT_EQ(q.scoreThreshold, 0.25f);
+    EXPECT_EQ(q.lengthThreshold, 12.5f);
+    EXPECT_EQ(q.topK, 77);
+    EXPECT_FALSE(q.clipToImage);
+    // Absent fields keep their value.
+    Params d;
+    d.read(FileNode());
+    EXPECT_EQ(d.topK, 200);
+    EXPECT_EQ(d.scoreThreshold, 0.10f);
+    EXPECT_EQ(d.lengthThreshold, 40.f);
+    EXPECT_TRUE(d.clipToImage);
+}
+
+}} // namespace

@@ -1,0 +1,93 @@
+// This file is part of the mlsd module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+
+// Parity with the official M-LSD pipeline: the four released models through cv::dnn on the
+// shared images, against the segments the official pre-processing + ONNX Runtime + decode gave
+// (reference/mlsd_official_reference.json, produced as its README says).
+
+#include "test_precomp.hpp"
+
+#include <cstdio>
+
+namespace opencv_test { namespace {
+
+const float kEndpointTolerance = 1.0f;  // px, each end point, either order
+
+// Whether @p set holds a segment with both end points within the tolerance of @p s.
+bool hasMatch(const Vec4f& s, const std::vector<Vec4f>& set)
+{
+    for (const Vec4f& t : set)
+    {
+        const float same = std::max(std::hypot(s[0] - t[0], s[1] - t[1]), std::hypot(s[2] - t[2], s[3] - t[3]));
+        const float swapped = std::max(std::hypot(s[0] - t[2], s[1] - t[3]), std::hypot(s[2] - t[0], s[3] - t[1]));
+        if (std::min(same, swapped) <= kEndpointTolerance)
+            return true;
+    }
+    return false;
+}
+
+int unmatched(const std::vector<Vec4f>& from, const std::vector<Vec4f>& to)
+{
+    int n = 0;
+    for (const Vec4f& s : from)
+        n += hasMatch(s, to) ? 0 : 1;
+    return n;
+}
+
+std::vector<Vec4f> referenceLines(const FileNode& models, const std::string& key)
+{
+    std::vector<Vec4f> r;
+    FileNode list = models[key];
+    for (FileNodeIterator it = list.begin(); it != list.end(); ++it)
+    {
+        FileNode l = (*it)["line"];
+        r.push_back(Vec4f(float(l[0]), float(l[1]), float(l[2]), float(l[3])));
+    }
+    return r;
+}
+
+class Mlsd_Parity : public TestWithParam<std::string> {};
+
+TEST_P(Mlsd_Parity, matches_official_pipeline_on_shared_images)
+{
+    const std::string key = GetParam();
+    FileStorage fs(findDataFile("reference/mlsd_official_reference.json"), FileStorage::READ);
+    ASSERT_TRUE(fs.isOpened());
+    FileNode decodeNode = fs["decode"];
+    cv::mlsd::LineSegmentDetector::Params p;
+    p.clipToImage = false;  // the reference is the raw official output
+    p.topK = int(decodeNode["topk"]);
+    p.scoreThreshold = float(decodeNode["score_thr"]);
+    p.lengthThreshold = 2.f * float(decodeNode["dist_thr"]);  // map px -> input px
+    Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(findModel("mlsd_" + key + ".onnx"), p);
+
+    FileNode images = fs["images"];
+    int total = 0, totalMissing = 0;
+    for (FileNodeIterator it = images.begin(); it != images.end(); ++it)
+    {
+        const std::string name = (*it).name();
+        Mat img = imread(findDataFile("images/" + name), IMREAD_COLOR);
+        ASSERT_FALSE(img.empty()) << name;
+        ASSERT_EQ(img.cols, int((*it)["width"]));
+        ASSERT_EQ(img.rows, int((*it)["height"]));
+        std::vector<Vec4f> ref = referenceLines((*it)["models"], key), ours;
+        lsd->detect(img, ours);
+        const int missing = unmatched(ref, ours), extra = unmatched(ours, ref);
+        // A pair passes with at most max(1, 2%) of its segments unmatched, each way.
+        const int allowedMissing = std::max(1, int(0.02 * ref.size()));
+        const int allowedExtra = std::max(1, int(0.02 * ours.size()));
+        std::printf("[ parity ] %-14s %-17s reference %4zu  ours %4zu  reference unmatched %d (%.1f%%)  ours unmatched %d (%.1f%%)\n",
+                    key.c_str(), name.c_str(), ref.size(), ours.size(), missing, 100.0 * missing / std::max<size_t>(1, ref.size()),
+                    extra, 100.0 * extra / std::max<size_t>(1, ours.size()));
+        EXPECT_LE(missing, allowedMissing) << key << " " << name << ": reference segments without a match within 1 px";
+        EXPECT_LE(extra, allowedExtra) << key << " " << name << ": segments of ours without a reference match within 1 px";
+        EXPECT_FALSE(ref.empty());
+        total += int(ref.size());
+        totalMissing += missing;
+    }
+    std::printf("[ parity ] %-14s all images: %d reference segments, %d unmatched\n", key.c_str(), total, totalMissing);
+}
+
+INSTANTIATE_TEST_CASE_P(ReleasedModels, Mlsd_Parity, ValuesIn(modelKeys()));
+
+}} // namespace

@@ -1,0 +1,43 @@
+// This file is part of the mlsd module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+
+#ifndef OPENCV_MLSD_TEST_PRECOMP_HPP
+#define OPENCV_MLSD_TEST_PRECOMP_HPP
+
+#include "opencv2/mlsd.hpp"
+#include <opencv2/imgcodecs.hpp>
+
+#if defined(HAVE_OPENCV_TS)
+// Inside an OpenCV source tree: OpenCV's own test framework (GoogleTest underneath).
+#include "opencv2/ts.hpp"
+#else
+// Standalone: plain GoogleTest, with the namespace OpenCV's tests live in.
+#include <gtest/gtest.h>
+namespace opencv_test {
+using namespace cv;
+using namespace testing;
+}
+#endif
+
+#include <string>
+#include <vector>
+
+namespace opencv_test {
+
+//! Path of @p relative inside the test data folder: $MLSD_TEST_DATA_PATH, else the folder the
+//! build was configured with (<repo>/../shared/testdata). Fails the test when it is missing.
+std::string findDataFile(const std::string& relative);
+
+//! Path of a released model (e.g. "mlsd_320x320_tiny.onnx"): $MLSD_MODELS_DIR, else the build's
+//! models folder (filled by scripts/fetch_models.sh).
+std::string findModel(const std::string& name);
+
+//! The four released models, as the reference file names them ("320x320_tiny", ...).
+std::vector<std::string> modelKeys();
+
+//! A fresh temporary file path (removed by the caller or left in the temp folder).
+std::string tempFile(const std::string& suffix);
+
+} // namespace opencv_test
+
+#endif

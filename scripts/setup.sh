@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# One command for a fresh Debian 12 machine: installs what is missing (Debian packages, the
+# released models from npm), builds the module, its samples and tests, and runs mlsd_detect on
+# OpenCV's building.jpg, writing build/building_lines.png.
+#
+#   scripts/setup.sh            (as root, or with sudo available)
+#
+# Environment: BUILD_DIR (default build), MLSD_MODELS_DIR (default models), JOBS (default nproc).
+set -euo pipefail
+
+repo=$(cd "$(dirname "$0")/.." && pwd)
+cd "$repo"
+build=${BUILD_DIR:-build}
+models=${MLSD_MODELS_DIR:-$repo/models}
+jobs=${JOBS:-$(nproc)}
+
+# Debian packages: the toolchain, OpenCV 4.6 (+ contrib for ximgproc), ONNX's protobuf classes,
+# GoogleTest, Google Benchmark, and opencv-doc for the sample images.
+pkgs=(build-essential cmake pkg-config libopencv-dev libopencv-contrib-dev libonnx-dev libprotobuf-dev
+      protobuf-compiler libgtest-dev libbenchmark-dev opencv-doc)
+command -v npm >/dev/null || pkgs+=(npm)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo=""; [ "$(id -u)" -eq 0 ] || sudo=sudo
+  echo "setup: installing ${missing[*]}"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+scripts/fetch_models.sh "$models"
+
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DMLSD_MODELS_DIR="$models" >/dev/null
+cmake --build "$build" -j "$jobs"
+
+"$build/samples/mlsd_detect" --model "$models/mlsd_512x512_large.onnx" --output "$build/building_lines.png"
+echo "setup: done; the segments are drawn in $build/building_lines.png"
