@@ -17,7 +17,8 @@ set(MLSD_MODELS_DIR "${CMAKE_SOURCE_DIR}/models" CACHE PATH
 set(MLSD_TEST_DATA_PATH "${CMAKE_SOURCE_DIR}/../shared/testdata" CACHE PATH
     "Default test data folder (overridden at run time by the MLSD_TEST_DATA_PATH environment variable)")
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn)
+# ximgproc (libopencv-contrib-dev) is optional: the samples compare against its FastLineDetector.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn OPTIONAL_COMPONENTS ximgproc)
 # OpenCV's ONNX importer is fed a graph we rewrite in memory; the rewrite uses ONNX's own
 # protobuf classes (Debian: libonnx-dev), which need protobuf first.
 find_package(Protobuf REQUIRED)

@@ -14,6 +14,16 @@ LineSegmentDetector::Params::Params()
 {
 }
 
+LineSegmentDetector::Params LineSegmentDetector::Params::forEvaluation()
+{
+    Params p;
+    p.topK = 1000;
+    p.scoreThreshold = 0.f;
+    p.lengthThreshold = 0.f;
+    p.clipToImage = false;
+    return p;
+}
+
 void LineSegmentDetector::Params::read(const FileNode& fn)
 {
     if (fn.empty())

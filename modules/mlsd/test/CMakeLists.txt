@@ -16,3 +16,21 @@ if(TARGET mlsd_detect)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_smoke.sh $<TARGET_FILE:mlsd_detect>
                    ${MLSD_MODELS_DIR} ${MLSD_TEST_DATA_PATH})
 endif()
+
+# mlsd_eval against the official pipeline's figures on the development set
+# (shared testdata/wireframe49/README: display and evaluation settings).
+if(TARGET mlsd_eval)
+  set(mlsd_official_sap
+    "320x320_tiny display 22.8 26.8 28.5"  "320x320_tiny eval 46.8 54.3 57.6"
+    "320x320_large display 24.1 27.6 29.0" "320x320_large eval 49.5 56.2 59.0"
+    "512x512_tiny display 39.4 43.4 45.6"  "512x512_tiny eval 55.9 61.3 64.5"
+    "512x512_large display 41.8 45.9 47.7" "512x512_large eval 59.3 64.7 67.4")
+  foreach(row IN LISTS mlsd_official_sap)
+    separate_arguments(args UNIX_COMMAND "${row}")
+    list(GET args 0 key)
+    list(GET args 1 preset)
+    add_test(NAME Mlsd_Eval.reproduces_official_sap_${key}_${preset}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eval_check.sh $<TARGET_FILE:mlsd_eval>
+                     ${MLSD_MODELS_DIR} ${MLSD_TEST_DATA_PATH} ${args})
+  endforeach()
+endif()

@@ -78,6 +78,11 @@ public:
             cv::dnn::DNN_TARGET_CPU). */
         CV_PROP_RW int target;
 
+        /** @brief The evaluation preset: top-K 1000, score > 0, no length threshold, no clipping.
+            With these settings the official weights reproduce the paper's sAP figures; the
+            display defaults drop the low-score segments that recall needs. */
+        static Params forEvaluation();
+
         /** @brief Reads the fields present in @p fn (names as the members); absent ones keep their value. */
         void read(const FileNode& fn);
         /** @brief Writes all fields, under the members' names. */

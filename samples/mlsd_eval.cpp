@@ -1,0 +1,334 @@
+// mlsd_eval: structural AP (L-CNN's sAP^5/10/15) and a pixel F-score of a line detector on a
+// dataset in L-CNN's valid.json form.
+//
+//   mlsd_eval --gt valid.json --images DIR
+//             (--model M.onnx [--preset display|eval] [--topk K] [--score S] [--length L] [--clip]
+//              | --predictions P.json | --method lsd|fld)
+//             [--predictions-out P.json]
+//
+// Progress goes to stderr. The last two lines of stdout are
+//   FH-tol: <v>
+//   sAP5: <v> sAP10: <v> sAP15: <v>
+// (percent, one decimal). Exit 0 on success; non-zero and a one-line message on bad input.
+
+#include <opencv2/mlsd.hpp>
+#include <opencv2/mlsd/evaluation.hpp>
+#include <opencv2/core/utils/logger.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#ifdef HAVE_OPENCV_XIMGPROC
+#include <opencv2/ximgproc/fast_line_detector.hpp>
+#endif
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+#include <unistd.h>
+
+namespace {
+
+const char* kUsage =
+    "usage: mlsd_eval --gt valid.json --images DIR\n"
+    "                 (--model M.onnx [--preset display|eval] [--topk K] [--score S] [--length L] [--clip]\n"
+    "                  | --predictions P.json | --method lsd|fld) [--predictions-out P.json]\n"
+    "  --gt J            ground truth, L-CNN's valid.json: [{\"filename\", \"width\", \"height\", \"lines\": [[x1,y1,x2,y2],...]}]\n"
+    "  --images DIR      folder holding the images named in the ground truth\n"
+    "  --model M         evaluate an M-LSD model through cv::mlsd::LineSegmentDetector\n"
+    "  --preset P        display (default: top-K 200, score > 0.10, length > 20 map px, the official\n"
+    "                    pipeline's display settings) or eval (top-K 1000, score > 0, no length\n"
+    "                    threshold: the settings that reproduce the paper's sAP)\n"
+    "  --topk/--score/--length   override the preset (length in output-map px, as mlsd_detect)\n"
+    "  --clip            clip segments to the image (default off: the official raw output)\n"
+    "  --predictions P   evaluate saved predictions: [{\"filename\", \"lines\": [...], \"scores\": [...]}]\n"
+    "  --method lsd|fld  evaluate cv::createLineSegmentDetector (ranked by NFA, LSD_REFINE_ADV) or\n"
+    "                    cv::ximgproc::createFastLineDetector (ranked by length)\n"
+    "  --predictions-out P   save the predictions evaluated, in the --predictions form\n";
+
+[[noreturn]] void die(const std::string& msg, int code = 1)
+{
+    std::cerr << "mlsd_eval: " << msg << std::endl;
+    std::exit(code);
+}
+
+double parseNumber(const std::string& flag, const std::string& v)
+{
+    char* end = nullptr;
+    double d = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0')
+        die("bad value '" + v + "' for " + flag + " (expected a number)", 2);
+    return d;
+}
+
+// cv::FileStorage reads JSON whose top level is an object; these files are arrays, so the text
+// is wrapped in {"root": ...} and read from memory.
+cv::FileStorage openJsonArray(const std::string& path, const char* what)
+{
+    std::ifstream f(path, std::ios::binary);
+    if (!f)
+        die(std::string("cannot open ") + what + " '" + path + "'");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    cv::FileStorage fs;
+    try
+    {
+        fs.open("{\"root\": " + ss.str() + "\n}", cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_JSON);
+    }
+    catch (const cv::Exception&)
+    {
+    }
+    if (!fs.isOpened() || !fs["root"].isSeq())
+        die(std::string(what) + " '" + path + "' is not a JSON array");
+    return fs;
+}
+
+std::vector<cv::Vec4f> readLines(const cv::FileNode& n, const std::string& where)
+{
+    std::vector<cv::Vec4f> r;
+    if (n.empty())
+        return r;
+    if (!n.isSeq())
+        die(where + ": \"lines\" is not an array");
+    for (cv::FileNodeIterator it = n.begin(); it != n.end(); ++it)
+    {
+        const cv::FileNode l = *it;
+        if (!l.isSeq() || l.size() != 4)
+            die(where + ": a line is not [x1, y1, x2, y2]");
+        r.push_back(cv::Vec4f(float(l[0]), float(l[1]), float(l[2]), float(l[3])));
+    }
+    return r;
+}
+
+struct Entry
+{
+    std::string filename;
+    cv::Size size;
+    std::vector<cv::Vec4f> gt, pred;
+    std::vector<float> scores;
+};
+
+std::string jsonString(const std::string& s)
+{
+    std::string r = "\"";
+    for (char c : s)
+    {
+        if (c == '"' || c == '\\') { r += '\\'; r += c; }
+        else if (static_cast<unsigned char>(c) < 0x20) { char b[8]; std::snprintf(b, sizeof(b), "\\u%04x", c); r += b; }
+        else r += c;
+    }
+    return r + "\"";
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    std::string gtPath, imagesDir, model, predictionsIn, predictionsOut, method, preset = "display";
+    double topk = -1, score = -1, length = -1;
+    bool clip = false;
+    for (int i = 1; i < argc; i++)
+    {
+        const std::string a = argv[i];
+        auto value = [&]() -> std::string {
+            if (i + 1 >= argc) die("missing value for " + a, 2);
+            return argv[++i];
+        };
+        if (a == "--gt") gtPath = value();
+        else if (a == "--images") imagesDir = value();
+        else if (a == "--model") model = value();
+        else if (a == "--preset") preset = value();
+        else if (a == "--topk") topk = parseNumber(a, value());
+        else if (a == "--score") score = parseNumber(a, value());
+        else if (a == "--length") length = parseNumber(a, value());
+        else if (a == "--clip") clip = true;
+        else if (a == "--predictions") predictionsIn = value();
+        else if (a == "--predictions-out") predictionsOut = value();
+        else if (a == "--method") method = value();
+        else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
+        else die("unknown argument '" + a + "' (see --help)", 2);
+    }
+    if (gtPath.empty())
+        die("--gt is required (see --help)", 2);
+    if (int(!model.empty()) + int(!predictionsIn.empty()) + int(!method.empty()) != 1)
+        die("give exactly one of --model, --predictions, --method (see --help)", 2);
+    if ((!model.empty() || !method.empty()) && imagesDir.empty())
+        die("--images is required with --model and --method", 2);
+    if (preset != "display" && preset != "eval")
+        die("--preset must be display or eval", 2);
+    if (!method.empty() && method != "lsd" && method != "fld")
+        die("--method must be lsd or fld", 2);
+#ifndef HAVE_OPENCV_XIMGPROC
+    if (method == "fld")
+        die("--method fld needs OpenCV's ximgproc module, which this build lacks");
+#endif
+
+    try
+    {
+        cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+        std::vector<Entry> entries;
+        {
+            cv::FileStorage fs = openJsonArray(gtPath, "ground truth");
+            cv::FileNode root = fs["root"];
+            for (cv::FileNodeIterator it = root.begin(); it != root.end(); ++it)
+            {
+                Entry e;
+                e.filename = (std::string)(*it)["filename"];
+                e.size = cv::Size(int((*it)["width"]), int((*it)["height"]));
+                if (e.filename.empty() || e.size.width <= 0 || e.size.height <= 0)
+                    die("ground truth entry " + std::to_string(entries.size()) + " lacks filename, width or height");
+                e.gt = readLines((*it)["lines"], e.filename);
+                entries.push_back(e);
+            }
+        }
+        if (entries.empty())
+            die("the ground truth holds no image");
+
+        if (!predictionsIn.empty())
+        {
+            cv::FileStorage fs = openJsonArray(predictionsIn, "predictions");
+            std::map<std::string, size_t> index;
+            for (size_t i = 0; i < entries.size(); i++) index[entries[i].filename] = i;
+            cv::FileNode root = fs["root"];
+            for (cv::FileNodeIterator it = root.begin(); it != root.end(); ++it)
+            {
+                const std::string name = (std::string)(*it)["filename"];
+                if (!index.count(name))
+                    die("predictions name '" + name + "', which the ground truth lacks");
+                Entry& e = entries[index[name]];
+                e.pred = readLines((*it)["lines"], name);
+                cv::FileNode s = (*it)["scores"];
+                for (cv::FileNodeIterator si = s.begin(); si != s.end(); ++si) e.scores.push_back(float(*si));
+                if (e.scores.size() != e.pred.size())
+                    die("predictions for '" + name + "' have " + std::to_string(e.pred.size()) + " lines but " +
+                        std::to_string(e.scores.size()) + " scores");
+            }
+        }
+        else
+        {
+            cv::Ptr<cv::mlsd::LineSegmentDetector> mlsd;
+            cv::Ptr<cv::LineSegmentDetector> lsd;
+#ifdef HAVE_OPENCV_XIMGPROC
+            cv::Ptr<cv::ximgproc::FastLineDetector> fld;
+#endif
+            if (!model.empty())
+            {
+                cv::mlsd::LineSegmentDetector::Params p =
+                    preset == "eval" ? cv::mlsd::LineSegmentDetector::Params::forEvaluation()
+                                     : cv::mlsd::LineSegmentDetector::Params();
+                if (topk >= 0) p.topK = int(topk);
+                if (score >= 0) p.scoreThreshold = float(score);
+                if (length >= 0) p.lengthThreshold = float(2.0 * length);
+                p.clipToImage = clip;
+                mlsd = cv::mlsd::createLineSegmentDetector(model, p);
+            }
+            else if (method == "lsd")
+                lsd = cv::createLineSegmentDetector(cv::LSD_REFINE_ADV);
+#ifdef HAVE_OPENCV_XIMGPROC
+            else
+                fld = cv::ximgproc::createFastLineDetector();
+#endif
+            const bool tty = isatty(fileno(stderr)) != 0;
+            float maxKey = 0;
+            for (size_t i = 0; i < entries.size(); i++)
+            {
+                Entry& e = entries[i];
+                const std::string path = imagesDir + "/" + e.filename;
+                cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
+                if (img.empty())
+                    die("cannot read image '" + path + "'");
+                if (img.size() != e.size)
+                    die("image '" + path + "' is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
+                        ", the ground truth says " + std::to_string(e.size.width) + "x" + std::to_string(e.size.height));
+                if (mlsd)
+                    mlsd->detectWithScores(img, e.pred, e.scores);
+                else
+                {
+                    cv::Mat gray, nfa;
+                    cv::cvtColor(img, gray, cv::COLOR_BGR2GRAY);
+                    if (lsd)
+                    {
+                        lsd->detect(gray, e.pred, cv::noArray(), cv::noArray(), nfa);
+                        e.scores.assign(nfa.begin<double>(), nfa.end<double>());
+                    }
+#ifdef HAVE_OPENCV_XIMGPROC
+                    else
+                    {
+                        fld->detect(gray, e.pred);
+                        for (const cv::Vec4f& s : e.pred) e.scores.push_back(std::hypot(s[2] - s[0], s[3] - s[1]));
+                    }
+#endif
+                    // Best first, as the matching takes them.
+                    std::vector<size_t> order(e.pred.size());
+                    for (size_t k = 0; k < order.size(); k++) order[k] = k;
+                    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return e.scores[a] > e.scores[b]; });
+                    std::vector<cv::Vec4f> pl; std::vector<float> ps;
+                    for (size_t k : order) { pl.push_back(e.pred[k]); ps.push_back(e.scores[k]); maxKey = std::max(maxKey, e.scores[k]); }
+                    e.pred.swap(pl); e.scores.swap(ps);
+                }
+                if (tty)
+                    std::fprintf(stderr, "\rmlsd_eval: %zu/%zu %s", i + 1, entries.size(), e.filename.c_str());
+                else if ((i + 1) % 10 == 0 || i + 1 == entries.size())
+                    std::fprintf(stderr, "mlsd_eval: %zu/%zu images\n", i + 1, entries.size());
+            }
+            if (tty)
+                std::fprintf(stderr, "\n");
+            // The pixel F-score sweeps thresholds in [0, 1]: classical rankings are scaled into it.
+            if (!method.empty() && maxKey > 0)
+                for (Entry& e : entries)
+                    for (float& s : e.scores) s /= maxKey;
+        }
+
+        if (!predictionsOut.empty())
+        {
+            std::ofstream f(predictionsOut);
+            if (!f) die("cannot write '" + predictionsOut + "'");
+            f << "[";
+            char buf[128];
+            for (size_t i = 0; i < entries.size(); i++)
+            {
+                const Entry& e = entries[i];
+                f << (i ? ",\n " : "") << "{\"filename\": " << jsonString(e.filename) << ", \"lines\": [";
+                for (size_t k = 0; k < e.pred.size(); k++)
+                {
+                    std::snprintf(buf, sizeof(buf), "%s[%.4f, %.4f, %.4f, %.4f]", k ? ", " : "", e.pred[k][0], e.pred[k][1], e.pred[k][2], e.pred[k][3]);
+                    f << buf;
+                }
+                f << "], \"scores\": [";
+                for (size_t k = 0; k < e.scores.size(); k++)
+                {
+                    std::snprintf(buf, sizeof(buf), "%s%.7g", k ? ", " : "", e.scores[k]);
+                    f << buf;
+                }
+                f << "]}";
+            }
+            f << "]\n";
+            if (!f) die("writing '" + predictionsOut + "' failed");
+        }
+
+        cv::mlsd::StructuralAP sap;
+        cv::mlsd::PixelFScore fh;
+        size_t predCount = 0, gtCount = 0;
+        for (const Entry& e : entries)
+        {
+            sap.add(e.pred, e.scores, e.gt, e.size);
+            fh.add(e.pred, e.scores, e.gt, e.size);
+            predCount += e.pred.size();
+            gtCount += e.gt.size();
+        }
+        const std::vector<double> ap = sap.compute();
+        float bestT = 0;
+        const double f = fh.compute(&bestT);
+        std::fprintf(stderr, "mlsd_eval: %zu images, %zu predictions, %zu ground-truth segments\n", entries.size(), predCount, gtCount);
+        std::printf("FH-tol: %.1f (at score >= %.2f)\n", 100.0 * f, bestT);
+        std::printf("sAP5: %.1f sAP10: %.1f sAP15: %.1f\n", 100.0 * ap[0], 100.0 * ap[1], 100.0 * ap[2]);
+    }
+    catch (const cv::Exception& e)
+    {
+        die(e.err);
+    }
+    return 0;
+}
