@@ -7,6 +7,7 @@
 // Exit 0 on success; on bad input a one-line message on stderr and a non-zero exit.
 
 #include <opencv2/mlsd.hpp>
+#include "sample_utils.hpp"
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/core/utils/logger.hpp>
 
@@ -20,6 +21,10 @@
 #include <vector>
 
 namespace {
+
+using sample::die;
+using sample::jsonString;
+using sample::parseNumber;
 
 const char* kDefaultImage = "/usr/share/doc/opencv-doc/examples/data/building.jpg";
 
@@ -38,37 +43,11 @@ const char* kUsage =
     "  --repeat N    time N detect() calls after 3 warm-ups; prints 'median_ms: <v>' last\n"
     "  --threads T   cv::setNumThreads(T) before detecting\n";
 
-[[noreturn]] void die(const std::string& msg, int code = 1)
-{
-    std::cerr << "mlsd_detect: " << msg << std::endl;
-    std::exit(code);
-}
-
-std::string jsonString(const std::string& s)
-{
-    std::string r = "\"";
-    for (char c : s)
-    {
-        if (c == '"' || c == '\\') { r += '\\'; r += c; }
-        else if (static_cast<unsigned char>(c) < 0x20) { char b[8]; std::snprintf(b, sizeof(b), "\\u%04x", c); r += b; }
-        else r += c;
-    }
-    return r + "\"";
-}
-
-double parseNumber(const std::string& flag, const std::string& v)
-{
-    char* end = nullptr;
-    double d = std::strtod(v.c_str(), &end);
-    if (v.empty() || *end != '\0')
-        die("bad value '" + v + "' for " + flag + " (expected a number)", 2);
-    return d;
-}
-
 } // namespace
 
 int main(int argc, char** argv)
 {
+    sample::toolName() = "mlsd_detect";
     std::string model, input = kDefaultImage, output, json;
     cv::mlsd::LineSegmentDetector::Params params;
     int repeat = 0, threads = -1;

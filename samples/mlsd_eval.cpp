@@ -12,6 +12,7 @@
 // (percent, one decimal). Exit 0 on success; non-zero and a one-line message on bad input.
 
 #include <opencv2/mlsd.hpp>
+#include "sample_utils.hpp"
 #include <opencv2/mlsd/evaluation.hpp>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -32,6 +33,10 @@
 
 namespace {
 
+using sample::die;
+using sample::jsonString;
+using sample::parseNumber;
+
 const char* kUsage =
     "usage: mlsd_eval --gt valid.json --images DIR\n"
     "                 (--model M.onnx [--preset display|eval] [--topk K] [--score S] [--length L] [--clip]\n"
@@ -48,21 +53,6 @@ const char* kUsage =
     "  --method lsd|fld  evaluate cv::createLineSegmentDetector (ranked by NFA, LSD_REFINE_ADV) or\n"
     "                    cv::ximgproc::createFastLineDetector (ranked by length)\n"
     "  --predictions-out P   save the predictions evaluated, in the --predictions form\n";
-
-[[noreturn]] void die(const std::string& msg, int code = 1)
-{
-    std::cerr << "mlsd_eval: " << msg << std::endl;
-    std::exit(code);
-}
-
-double parseNumber(const std::string& flag, const std::string& v)
-{
-    char* end = nullptr;
-    double d = std::strtod(v.c_str(), &end);
-    if (v.empty() || *end != '\0')
-        die("bad value '" + v + "' for " + flag + " (expected a number)", 2);
-    return d;
-}
 
 // cv::FileStorage reads JSON whose top level is an object; these files are arrays, so the text
 // is wrapped in {"root": ...} and read from memory.
@@ -111,22 +101,11 @@ struct Entry
     std::vector<float> scores;
 };
 
-std::string jsonString(const std::string& s)
-{
-    std::string r = "\"";
-    for (char c : s)
-    {
-        if (c == '"' || c == '\\') { r += '\\'; r += c; }
-        else if (static_cast<unsigned char>(c) < 0x20) { char b[8]; std::snprintf(b, sizeof(b), "\\u%04x", c); r += b; }
-        else r += c;
-    }
-    return r + "\"";
-}
-
 } // namespace
 
 int main(int argc, char** argv)
 {
+    sample::toolName() = "mlsd_eval";
     std::string gtPath, imagesDir, model, predictionsIn, predictionsOut, method, preset = "display";
     double topk = -1, score = -1, length = -1;
     bool clip = false;
