@@ -11,7 +11,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(MLSD_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(MLSD_BUILD_SAMPLES "Build the samples (mlsd_detect)" ON)
+option(MLSD_BUILD_SAMPLES "Build the samples (mlsd_detect, mlsd_eval)" ON)
+option(MLSD_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(MLSD_BUILD_FUZZERS "Build the libFuzzer targets (needs clang; instruments the library)" OFF)
 set(MLSD_MODELS_DIR "${CMAKE_SOURCE_DIR}/models" CACHE PATH
     "Folder holding mlsd_{320x320,512x512}_{tiny,large}.onnx (filled by scripts/fetch_models.sh)")
 set(MLSD_TEST_DATA_PATH "${CMAKE_SOURCE_DIR}/../shared/testdata" CACHE PATH
@@ -24,7 +26,22 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn OPTIONAL_CO
 find_package(Protobuf REQUIRED)
 find_package(ONNX REQUIRED)
 
+if(MLSD_SANITIZE OR MLSD_BUILD_FUZZERS)
+  # Sanitizers fail hard: a report is a test failure, never a warning that scrolls by.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(MLSD_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MLSD_BUILD_FUZZERS needs clang (CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 add_subdirectory(modules/mlsd)
+if(MLSD_BUILD_FUZZERS)
+  add_subdirectory(modules/mlsd/fuzz)
+endif()
 
 if(MLSD_BUILD_SAMPLES)
   add_subdirectory(samples)

@@ -40,6 +40,7 @@ using sample::parseNumber;
 const char* kUsage =
     "usage: mlsd_eval --gt valid.json --images DIR\n"
     "                 (--model M.onnx [--preset display|eval] [--topk K] [--score S] [--length L] [--clip]\n"
+    "                  [--merge D] [--refine] [--aspect] [--size S]\n"
     "                  | --predictions P.json | --method lsd|fld) [--predictions-out P.json]\n"
     "  --gt J            ground truth, L-CNN's valid.json: [{\"filename\", \"width\", \"height\", \"lines\": [[x1,y1,x2,y2],...]}]\n"
     "  --images DIR      folder holding the images named in the ground truth\n"
@@ -49,6 +50,10 @@ const char* kUsage =
     "                    threshold: the settings that reproduce the paper's sAP)\n"
     "  --topk/--score/--length   override the preset (length in output-map px, as mlsd_detect)\n"
     "  --clip            clip segments to the image (default off: the official raw output)\n"
+    "  --merge D         drop near-duplicates: both end points within D network-input px of a better segment\n"
+    "  --refine          average end points over the centre's 3x3 neighbours (Params::refineEndpoints)\n"
+    "  --aspect          run at the image's aspect ratio (Params::keepAspectRatio)\n"
+    "  --size S          run the network at S x S instead of the model's size (Params::inputSize)\n"
     "  --predictions P   evaluate saved predictions: [{\"filename\", \"lines\": [...], \"scores\": [...]}]\n"
     "  --method lsd|fld  evaluate cv::createLineSegmentDetector (ranked by NFA, LSD_REFINE_ADV) or\n"
     "                    cv::ximgproc::createFastLineDetector (ranked by length)\n"
@@ -108,7 +113,9 @@ int main(int argc, char** argv)
     sample::toolName() = "mlsd_eval";
     std::string gtPath, imagesDir, model, predictionsIn, predictionsOut, method, preset = "display";
     double topk = -1, score = -1, length = -1;
-    bool clip = false;
+    bool clip = false, refine = false, aspect = false;
+    int size = 0;
+    double merge = 0;
     for (int i = 1; i < argc; i++)
     {
         const std::string a = argv[i];
@@ -124,6 +131,10 @@ int main(int argc, char** argv)
         else if (a == "--score") score = parseNumber(a, value());
         else if (a == "--length") length = parseNumber(a, value());
         else if (a == "--clip") clip = true;
+        else if (a == "--merge") merge = parseNumber(a, value());
+        else if (a == "--refine") refine = true;
+        else if (a == "--aspect") aspect = true;
+        else if (a == "--size") size = int(parseNumber(a, value()));
         else if (a == "--predictions") predictionsIn = value();
         else if (a == "--predictions-out") predictionsOut = value();
         else if (a == "--method") method = value();
@@ -202,6 +213,10 @@ int main(int argc, char** argv)
                 if (score >= 0) p.scoreThreshold = float(score);
                 if (length >= 0) p.lengthThreshold = float(2.0 * length);
                 p.clipToImage = clip;
+                p.mergeDistance = float(merge);
+                p.refineEndpoints = refine;
+                p.keepAspectRatio = aspect;
+                if (size > 0) p.inputSize = cv::Size(size, size);
                 mlsd = cv::mlsd::createLineSegmentDetector(model, p);
             }
             else if (method == "lsd")

@@ -47,12 +47,59 @@ bool clipSegment(Vec4f& s, float w, float h)
     return true;
 }
 
+// Neighbouring cells of a centre were trained (3x3 TP window) to point at the same end points;
+// their predictions, weighted by their centre score, average out part of the regression noise.
+// Each neighbour's end points are matched to the centre's (the two ends may come swapped).
+Vec4f refineEnd(const Vec4f& m, int x, int y, int w, int h, const float* score,
+                const float* dxs, const float* dys, const float* dxe, const float* dye)
+{
+    double acc[4] = {0, 0, 0, 0}, wsum = 0;
+    for (int yy = std::max(y - 1, 0); yy <= std::min(y + 1, h - 1); yy++)
+        for (int xx = std::max(x - 1, 0); xx <= std::min(x + 1, w - 1); xx++)
+        {
+            const int j = yy * w + xx;
+            Vec4f n(xx + dxs[j], yy + dys[j], xx + dxe[j], yy + dye[j]);
+            const float same = std::hypot(n[0] - m[0], n[1] - m[1]) + std::hypot(n[2] - m[2], n[3] - m[3]);
+            const float swapped = std::hypot(n[2] - m[0], n[3] - m[1]) + std::hypot(n[0] - m[2], n[1] - m[3]);
+            if (swapped < same)
+                n = Vec4f(n[2], n[3], n[0], n[1]);
+            // Only neighbours that describe the same segment take part.
+            if (std::min(same, swapped) > 4.f)
+                continue;
+            const double wgt = score[j];
+            for (int k = 0; k < 4; k++) acc[k] += wgt * n[k];
+            wsum += wgt;
+        }
+    if (wsum <= 0)
+        return m;
+    return Vec4f(float(acc[0] / wsum), float(acc[1] / wsum), float(acc[2] / wsum), float(acc[3] / wsum));
+}
+
+// True when both end points of @p m lie within @p dist of those of a better segment (either order).
+bool isDuplicate(const Vec4f& m, const std::vector<Vec4f>& kept, float dist)
+{
+    for (const Vec4f& k : kept)
+    {
+        const float same = std::max(std::hypot(m[0] - k[0], m[1] - k[1]), std::hypot(m[2] - k[2], m[3] - k[3]));
+        const float swapped = std::max(std::hypot(m[0] - k[2], m[1] - k[3]), std::hypot(m[2] - k[0], m[3] - k[1]));
+        if (std::min(same, swapped) < dist)
+            return true;
+    }
+    return false;
+}
+
 void checkParams(const LineSegmentDetector::Params& p)
 {
     if (!(p.scoreThreshold >= 0.f && p.scoreThreshold <= 1.f))
         CV_Error(Error::StsOutOfRange, "mlsd: Params::scoreThreshold must be in [0, 1], got " + std::to_string(p.scoreThreshold));
     if (!(p.lengthThreshold >= 0.f) || std::isinf(p.lengthThreshold))
         CV_Error(Error::StsOutOfRange, "mlsd: Params::lengthThreshold must be finite and >= 0, got " + std::to_string(p.lengthThreshold));
+    if (!(p.mergeDistance >= 0.f) || std::isinf(p.mergeDistance))
+        CV_Error(Error::StsOutOfRange, "mlsd: Params::mergeDistance must be finite and >= 0, got " + std::to_string(p.mergeDistance));
+    if (p.inputSize != Size() && (p.inputSize.width < 32 || p.inputSize.height < 32 || p.inputSize.width > 4096 ||
+                                  p.inputSize.height > 4096 || p.inputSize.width % 32 || p.inputSize.height % 32))
+        CV_Error(Error::StsOutOfRange, "mlsd: Params::inputSize must be empty (the model's) or multiples of 32 in [32, 4096], got " +
+                                       std::to_string(p.inputSize.width) + "x" + std::to_string(p.inputSize.height));
     if (p.topK < 1 || p.topK > 100000)
         CV_Error(Error::StsOutOfRange, "mlsd: Params::topK must be in [1, 100000], got " + std::to_string(p.topK));
 }
@@ -61,6 +108,19 @@ void checkParams(const LineSegmentDetector::Params& p)
 
 namespace detail {
 void checkDetectorParams(const LineSegmentDetector::Params& p) { checkParams(p); }
+
+Size networkInputSize(Size modelSize, const LineSegmentDetector::Params& p, Size imageSize)
+{
+    Size s = p.inputSize == Size() ? modelSize : p.inputSize;
+    if (!p.keepAspectRatio || imageSize.width <= 0 || imageSize.height <= 0)
+        return s;
+    // The longer side keeps its length, the shorter follows the image, in steps of 32 (the
+    // encoder's total stride).
+    const int side = std::max(s.width, s.height);
+    const double r = double(imageSize.width) / imageSize.height;
+    const int other = std::max(32, int(std::lround(side * std::min(r, 1.0 / r) / 32.0)) * 32);
+    return r >= 1 ? Size(side, other) : Size(other, side);
+}
 } // namespace detail
 
 void decodeSegments(InputArray _maps, Size inputSize, Size imageSize, const LineSegmentDetector::Params& params,
@@ -122,8 +182,9 @@ void decodeSegments(InputArray _maps, Size inputSize, Size imageSize, const Line
     const float* dxe = maps.ptr<float>(0, kEndDx);
     const float* dye = maps.ptr<float>(0, kEndDy);
 
-    std::vector<Vec4f> lines;
+    std::vector<Vec4f> lines, kept;  // kept: in map pixels, for duplicate merging
     std::vector<float> scores;
+    const float mergeMap = params.mergeDistance / mapToInX;
     for (const Candidate& c : cand)
     {
         if (!(c.score > params.scoreThreshold))
@@ -132,11 +193,18 @@ void decodeSegments(InputArray _maps, Size inputSize, Size imageSize, const Line
         const float ex = dxs[i] - dxe[i], ey = dys[i] - dye[i];
         if (!(std::sqrt(ex * ex + ey * ey) > minLenMap))
             continue;
-        Vec4f s((x + dxs[i]) * sx, (y + dys[i]) * sy, (x + dxe[i]) * sx, (y + dye[i]) * sy);
+        Vec4f m(x + dxs[i], y + dys[i], x + dxe[i], y + dye[i]);
+        if (params.refineEndpoints)
+            m = refineEnd(m, x, y, w, h, score.data(), dxs, dys, dxe, dye);
+        if (mergeMap > 0.f && isDuplicate(m, kept, mergeMap))
+            continue;
+        Vec4f s(m[0] * sx, m[1] * sy, m[2] * sx, m[3] * sy);
         if (!std::isfinite(s[0]) || !std::isfinite(s[1]) || !std::isfinite(s[2]) || !std::isfinite(s[3]))
             continue;
         if (params.clipToImage && !clipSegment(s, float(imageSize.width), float(imageSize.height)))
             continue;
+        if (mergeMap > 0.f)
+            kept.push_back(m);
         lines.push_back(s);
         scores.push_back(c.score);
     }

@@ -39,6 +39,9 @@ namespace {
 
 typedef std::unordered_map<std::string, onnx::TensorProto*> ConstMap;
 
+// M-LSD graphs have 100-200 nodes; a bound keeps hostile files from costing unbounded time.
+const int kMaxNodes = 20000;
+
 [[noreturn]] void fail(const std::string& what, const std::string& msg)
 {
     CV_Error(Error::StsBadArg, "mlsd: " + what + ": " + msg);
@@ -148,7 +151,10 @@ public:
     {
         if (!model.has_graph() || g.node_size() == 0)
             fail(what, "the ONNX model has no graph nodes");
+        if (g.node_size() > kMaxNodes)
+            fail(what, "the graph has " + std::to_string(g.node_size()) + " nodes, far more than M-LSD's");
         constantsToInitializers();
+        checkInitializers();
         indexConstants();
         checkTopology();
         findInput();
@@ -161,6 +167,7 @@ public:
         resizeSizesToScales();
         prune();
         g.clear_value_info();
+        checkOperators();
         countWeights();
         return info;
     }
@@ -192,6 +199,65 @@ private:
             }
             else
                 i++;
+        }
+    }
+
+    // Every constant's stored data must match its declared shape and type before anything reads
+    // it: a tensor that declares a huge shape over a few bytes would otherwise make cv::dnn
+    // allocate (or read) what is not there.
+    void checkInitializers()
+    {
+        for (const auto& t : g.initializer())
+        {
+            if (t.data_location() == onnx::TensorProto::EXTERNAL || t.external_data_size() > 0)
+                fail(what, "tensor '" + t.name() + "' keeps its data in an external file; not supported");
+            const int64_t n = elementCount(t, what);
+            size_t stored = 0, elem = 0;
+            switch (t.data_type())
+            {
+            case onnx::TensorProto::FLOAT: elem = 4; stored = t.has_raw_data() ? t.raw_data().size() : size_t(t.float_data_size()) * 4; break;
+            case onnx::TensorProto::INT64: elem = 8; stored = t.has_raw_data() ? t.raw_data().size() : size_t(t.int64_data_size()) * 8; break;
+            case onnx::TensorProto::INT32: elem = 4; stored = t.has_raw_data() ? t.raw_data().size() : size_t(t.int32_data_size()) * 4; break;
+            default:
+                fail(what, "tensor '" + t.name() + "' has data type " + std::to_string(t.data_type()) +
+                           "; M-LSD graphs hold float32, int64 and int32 constants only");
+            }
+            if (stored != size_t(n) * elem)
+                fail(what, "tensor '" + t.name() + "' declares " + std::to_string(n) + " values but stores " +
+                           std::to_string(stored / elem) + " (truncated or corrupt file?)");
+        }
+    }
+
+    // What is left must be operators of an M-LSD network (MobileNetV2 encoder, convolutional
+    // decoder), with constant convolution weights of a sane shape: anything else is not M-LSD,
+    // and is refused here rather than handed to the importer.
+    void checkOperators()
+    {
+        static const std::set<std::string> allowed = {
+            "Conv", "Relu", "Clip", "Add", "Sub", "Mul", "Div", "Concat", "Pad", "Resize", "Upsample",
+            "BatchNormalization", "Sigmoid", "MaxPool", "AveragePool", "Identity", "Split"};
+        for (const auto& n : g.node())
+        {
+            if (!allowed.count(n.op_type()) || (!n.domain().empty() && n.domain() != "ai.onnx"))
+                fail(what, "node '" + n.name() + "' is a " + n.op_type() + ", which M-LSD graphs do not use (not an M-LSD model?)");
+            if (n.op_type() != "Conv")
+                continue;
+            if (n.input_size() < 2 || !isConst(n.input(1)) || consts[n.input(1)]->dims_size() != 4)
+                fail(what, "Conv node '" + n.name() + "' has no constant 4-D weight");
+            const onnx::TensorProto& wt = *consts[n.input(1)];
+            for (int64_t d : wt.dims())
+                if (d <= 0 || d > 4096)
+                    fail(what, "Conv node '" + n.name() + "' has a weight of an implausible shape");
+            if (n.input_size() > 2 && !n.input(2).empty() &&
+                (!isConst(n.input(2)) || elementCount(*consts[n.input(2)], what) != wt.dims(0)))
+                fail(what, "Conv node '" + n.name() + "' has a bias that does not match its weight");
+            for (const char* a : {"strides", "dilations"})
+                for (int64_t v : intsAttr(n, a, {1, 1}))
+                    if (v <= 0 || v > 64)
+                        fail(what, std::string("Conv node '") + n.name() + "' has an implausible " + a);
+            for (int64_t v : intsAttr(n, "pads", {0, 0, 0, 0}))
+                if (v < 0 || v > 64)
+                    fail(what, "Conv node '" + n.name() + "' has implausible pads");
         }
     }
 
@@ -530,6 +596,14 @@ private:
             std::pair<int64_t, int64_t> src = hw[n.input(0)];
             if (src.first <= 0 || src.second <= 0)
                 fail(what, "Resize node '" + n.name() + "' has an empty input");
+            // tf2onnx wrote absolute sizes for the input size it exported at; M-LSD's decoder
+            // upsamples by whole factors, so anything else means the declared input was edited.
+            const int64_t th = int64_t(target[0]), tw = int64_t(target[1]);
+            if (th <= src.first || tw <= src.second || th % src.first || tw % src.second)
+                fail(what, "Resize node '" + n.name() + "' targets " + std::to_string(th) + "x" + std::to_string(tw) +
+                           " from " + std::to_string(src.first) + "x" + std::to_string(src.second) +
+                           ": the graph's sizes do not match its declared input size (was the input shape edited? "
+                           "use Params::inputSize to run at another size)");
             std::string scalesName = n.name() + "/mlsd_scales";
             *g.add_initializer() = makeTensor(scalesName, onnx::TensorProto::FLOAT,
                                               {1.0, 1.0, target[0] / double(src.first), target[1] / double(src.second)});

@@ -10,6 +10,7 @@ namespace mlsd {
 
 LineSegmentDetector::Params::Params()
     : scoreThreshold(0.10f), lengthThreshold(40.f), topK(200), clipToImage(true),
+      mergeDistance(0.f), refineEndpoints(false), inputSize(), keepAspectRatio(false),
       backend(dnn::DNN_BACKEND_OPENCV), target(dnn::DNN_TARGET_CPU)
 {
 }
@@ -32,6 +33,10 @@ void LineSegmentDetector::Params::read(const FileNode& fn)
     if (!fn["lengthThreshold"].empty()) fn["lengthThreshold"] >> lengthThreshold;
     if (!fn["topK"].empty()) fn["topK"] >> topK;
     if (!fn["clipToImage"].empty()) { int v = 0; fn["clipToImage"] >> v; clipToImage = v != 0; }
+    if (!fn["mergeDistance"].empty()) fn["mergeDistance"] >> mergeDistance;
+    if (!fn["refineEndpoints"].empty()) { int v = 0; fn["refineEndpoints"] >> v; refineEndpoints = v != 0; }
+    if (!fn["inputSize"].empty()) { std::vector<int> v; fn["inputSize"] >> v; if (v.size() == 2) inputSize = Size(v[0], v[1]); }
+    if (!fn["keepAspectRatio"].empty()) { int v = 0; fn["keepAspectRatio"] >> v; keepAspectRatio = v != 0; }
     if (!fn["backend"].empty()) fn["backend"] >> backend;
     if (!fn["target"].empty()) fn["target"] >> target;
 }
@@ -42,6 +47,10 @@ void LineSegmentDetector::Params::write(FileStorage& fs) const
     fs << "lengthThreshold" << lengthThreshold;
     fs << "topK" << topK;
     fs << "clipToImage" << int(clipToImage);
+    fs << "mergeDistance" << mergeDistance;
+    fs << "refineEndpoints" << int(refineEndpoints);
+    fs << "inputSize" << std::vector<int>{inputSize.width, inputSize.height};
+    fs << "keepAspectRatio" << int(keepAspectRatio);
     fs << "backend" << backend;
     fs << "target" << target;
 }
@@ -121,10 +130,11 @@ private:
         // cv::dnn::Net::forward is not reentrant: one call at a time per detector.
         std::lock_guard<std::mutex> lock(mutex);
         const Size imageSize = image.size();
-        detail::makeInputBlob(image, info.inputSize, info.inputChannels, blob);
+        const Size inputSize = detail::networkInputSize(info.inputSize, params, imageSize);
+        detail::makeInputBlob(image, inputSize, info.inputChannels, blob);
         net.setInput(blob);
         Mat maps = net.forward(info.outputName);
-        decodeSegments(maps, info.inputSize, imageSize, params, lines, scores);
+        decodeSegments(maps, inputSize, imageSize, params, lines, scores);
     }
 
     mutable std::mutex mutex;

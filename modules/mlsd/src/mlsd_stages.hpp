@@ -46,6 +46,10 @@ dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string&
 //! Throws cv::Exception (StsOutOfRange) naming the first field of @p p out of its range.
 void checkDetectorParams(const LineSegmentDetector::Params& p);
 
+//! The network input size for one image: Params::inputSize (or the model's), with the shorter
+//! side following the image's aspect ratio when Params::keepAspectRatio is set.
+Size networkInputSize(Size modelSize, const LineSegmentDetector::Params& p, Size imageSize);
+
 //! Image (CV_8UC1/3/4, any size) -> float blob [1, channels, inputSize.height, inputSize.width],
 //! RGB(+ones) in 0..255, resized with INTER_AREA like the official pipeline.
 void makeInputBlob(InputArray image, Size inputSize, int channels, Mat& blob);

@@ -17,13 +17,25 @@ void makeInputBlob(InputArray _image, Size inputSize, int channels, Mat& blob)
     CV_TRACE_FUNCTION();
     if (_image.empty())
         CV_Error(Error::StsBadArg, "mlsd: the input image is empty");
-    const int type = _image.type();
-    if (_image.dims() > 2 || (type != CV_8UC1 && type != CV_8UC3 && type != CV_8UC4))
-        CV_Error(Error::StsBadArg, "mlsd: unsupported image type " + typeToString(type) +
-                                   " (or more than 2 dimensions); expected CV_8UC1 (gray), CV_8UC3 (BGR) or CV_8UC4 (BGRA)");
+    const int depth = _image.depth(), cn = _image.channels();
+    if (_image.dims() > 2 || (cn != 1 && cn != 3 && cn != 4) ||
+        (depth != CV_8U && depth != CV_16U && depth != CV_32F && depth != CV_64F))
+        CV_Error(Error::StsBadArg, "mlsd: unsupported image type " + typeToString(_image.type()) +
+                                   " (or more than 2 dimensions); expected 1 (gray), 3 (BGR) or 4 (BGRA) channels "
+                                   "of 8U, 16U, 32F or 64F");
     CV_Assert(channels == 3 || channels == 4);
 
     Mat image = _image.getMat(), rgb, resized;
+    // The network was trained on 8-bit images: other depths are brought to 8 bits first, so that
+    // every type goes through the same (official) resize. 16U spans 0..65535, floats 0..1.
+    if (depth != CV_8U)
+    {
+        if (depth != CV_16U && !checkRange(image))
+            CV_Error(Error::StsBadArg, "mlsd: the input image holds NaN or infinite values");
+        Mat u8;
+        image.convertTo(u8, CV_8U, depth == CV_16U ? 1.0 / 257.0 : 255.0);
+        image = u8;
+    }
     // Gray is replicated, BGRA loses its alpha: each gives what its BGR equivalent gives.
     static const int codes[] = {-1, COLOR_GRAY2RGB, -1, COLOR_BGR2RGB, COLOR_BGRA2RGB};
     cvtColor(image, rgb, codes[image.channels()]);

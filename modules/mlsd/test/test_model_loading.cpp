@@ -172,7 +172,7 @@ TEST(Mlsd_Detector, empty_image_and_unsupported_types_are_refused)
     std::vector<Vec4f> lines;
     try { lsd->detect(Mat(), lines); ADD_FAILURE() << "empty image accepted"; }
     catch (const cv::Exception& e) { EXPECT_NE(e.err.find("empty"), std::string::npos) << e.err; }
-    for (int type : {CV_16UC3, CV_32FC1, CV_8UC2, CV_64FC3})
+    for (int type : {CV_8UC2, CV_16SC3, CV_32SC1, CV_8SC1, CV_32FC2})
     {
         try { lsd->detect(Mat(64, 64, type, Scalar::all(1)), lines); ADD_FAILURE() << typeToString(type) << " accepted"; }
         catch (const cv::Exception& e) { EXPECT_NE(e.err.find("unsupported image type"), std::string::npos) << e.err; }

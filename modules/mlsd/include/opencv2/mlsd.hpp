@@ -70,6 +70,27 @@ public:
             well outside the image; set this to false to get them unchanged. Default true. */
         CV_PROP_RW bool clipToImage;
 
+        /** Beyond the official decode (off by default): drop a segment when both of its end points
+            lie within this distance, in network-input pixels, of those of a better-scoring
+            segment already kept (either order). 0 disables it. */
+        CV_PROP_RW float mergeDistance;
+
+        /** Beyond the official decode (off by default): average each segment's end points with
+            those its 3x3 neighbour cells predict for the same segment, weighted by their centre
+            score. */
+        CV_PROP_RW bool refineEndpoints;
+
+        /** Network input size; empty (default) is the model's own (320x320 or 512x512). The
+            network is fully convolutional, so other sizes work (multiples of 32, up to 4096):
+            larger finds finer segments and costs more, roughly in proportion to the area. */
+        CV_PROP_RW Size inputSize;
+
+        /** Run at the image's aspect ratio instead of stretching it to a square: the longer side
+            of the input size is kept and the shorter follows the image (rounded to a multiple of
+            32). Fewer pixels for non-square images, hence faster; see doc/accuracy.md for its
+            effect on accuracy. Default false (the official pipeline stretches). */
+        CV_PROP_RW bool keepAspectRatio;
+
         /** cv::dnn backend passed to cv::dnn::Net::setPreferableBackend (default
             cv::dnn::DNN_BACKEND_OPENCV). */
         CV_PROP_RW int backend;
@@ -93,6 +114,9 @@ public:
 
     @param image `CV_8UC1` (gray), `CV_8UC3` (BGR) or `CV_8UC4` (BGRA, alpha ignored), any size,
            continuous or not. Gray and BGRA give the same segments as the equivalent BGR image.
+           16-bit images (`CV_16U`, 0..65535) and floating-point ones (`CV_32F`, `CV_64F`, 0..1,
+           values outside saturate) of 1, 3 or 4 channels are converted to 8 bits first, as the
+           network was trained on 8-bit images; NaN or infinite values are refused.
     @param lines output segments `(x1, y1, x2, y2)` in image pixels, best score first:
            `std::vector<Vec4f>`, `std::vector<Vec4i>` (rounded) or a `1xN CV_32FC4` Mat.
     @param width `1xN CV_32F`, 1.0 for every segment: M-LSD does not estimate a line width
@@ -124,7 +148,7 @@ public:
     /** @brief Replaces the settings; throws cv::Exception when a field is out of range. */
     CV_WRAP virtual void setParams(const Params& params) = 0;
 
-    /** @brief The network's input size S x S, read from the model graph. */
+    /** @brief The model's input size S x S, read from the model graph (Params::inputSize may override it). */
     CV_WRAP virtual Size getInputSize() const = 0;
     /** @brief `"tiny"` or `"large"`, read from the model graph (its number of weights). */
     CV_WRAP virtual String getModelVariant() const = 0;

@@ -1,0 +1,68 @@
+// libFuzzer target: cv::mlsd::decodeSegments on arbitrary maps (NaN, infinities, huge values)
+// and settings. Segments must be finite, within the image when clipping is on, best first.
+
+#include "opencv2/mlsd.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+namespace {
+template <typename T> T take(const uint8_t*& p, size_t& n)
+{
+    T v{};
+    if (n >= sizeof(T)) { std::memcpy(&v, p, sizeof(T)); p += sizeof(T); n -= sizeof(T); }
+    return v;
+}
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
+{
+    const uint8_t* p = data;
+    size_t n = size;
+    const int h = 1 + take<uint8_t>(p, n) % 48, w = 1 + take<uint8_t>(p, n) % 48;
+    const int c = 12 + take<uint8_t>(p, n) % 5;
+    cv::mlsd::LineSegmentDetector::Params params;
+    params.scoreThreshold = take<float>(p, n);
+    params.lengthThreshold = take<float>(p, n);
+    params.topK = int(take<int16_t>(p, n));
+    const uint8_t flags = take<uint8_t>(p, n);
+    params.clipToImage = flags & 1;
+    params.refineEndpoints = (flags & 2) != 0;
+    params.mergeDistance = (flags & 4) ? float(take<uint8_t>(p, n)) : 0.f;
+    const cv::Size input(int(take<uint16_t>(p, n) % 2048) - 8, int(take<uint16_t>(p, n) % 2048) - 8);
+    const cv::Size image(int(take<uint16_t>(p, n)) - 8, int(take<uint16_t>(p, n)) - 8);
+
+    cv::Mat maps(std::vector<int>{1, c, h, w}, CV_32F, cv::Scalar(0));
+    float* m = maps.ptr<float>();
+    for (size_t i = 0; i < maps.total() && n >= sizeof(float); i++)
+        m[i] = take<float>(p, n);
+
+    std::vector<cv::Vec4f> lines;
+    std::vector<float> scores;
+    try
+    {
+        cv::mlsd::decodeSegments(maps, input, image, params, lines, scores);
+    }
+    catch (const cv::Exception&)
+    {
+        return 0;
+    }
+    if (lines.size() != scores.size() || int(lines.size()) > params.topK)
+        std::abort();
+    for (size_t i = 0; i < lines.size(); i++)
+    {
+        for (int k = 0; k < 4; k++)
+        {
+            if (!std::isfinite(lines[i][k]))
+                std::abort();
+            if (params.clipToImage && (lines[i][k] < 0.f || lines[i][k] > float(k % 2 ? image.height : image.width)))
+                std::abort();
+        }
+        if (!(scores[i] > params.scoreThreshold) || (i && scores[i] > scores[i - 1]))
+            std::abort();
+    }
+    return 0;
+}

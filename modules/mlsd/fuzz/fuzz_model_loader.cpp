@@ -1,0 +1,43 @@
+// libFuzzer target: the model loader (ONNX parse, graph normalisation, cv::dnn import) on
+// arbitrary bytes. Anything but a cv::Exception from the loader, or a loaded model that does not
+// run, is a bug. Seeded with the released models (see scripts/reliability.sh).
+
+#include "opencv2/mlsd.hpp"
+#include "../src/mlsd_stages.hpp"
+
+#include <opencv2/core/utils/logger.hpp>
+
+#include <cstdint>
+#include <cstdlib>
+#include <vector>
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
+{
+    static bool quiet = (cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT), true);
+    (void)quiet;
+    std::vector<uchar> bytes(data, data + size);
+    cv::mlsd::detail::ModelInfo info;
+    cv::dnn::Net net;
+    try
+    {
+        net = cv::mlsd::detail::loadModelFromBuffer(bytes, "fuzz input", info);
+    }
+    catch (const cv::Exception&)
+    {
+        return 0;  // refused with an explanation: fine
+    }
+    // A model that loaded must run and produce the documented map shape.
+    cv::Mat blob(std::vector<int>{1, info.inputChannels, info.inputSize.height, info.inputSize.width}, CV_32F, cv::Scalar(100));
+    try
+    {
+        net.setInput(blob);
+        cv::Mat out = net.forward(info.outputName);
+        if (out.dims != 4 || out.size[1] != 16)
+            std::abort();
+    }
+    catch (const cv::Exception&)
+    {
+        std::abort();  // the loader accepted a graph cv::dnn cannot run
+    }
+    return 0;
+}

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Reliability checks (issue: hostile inputs, sanitizers, fuzzing):
+#  1. builds everything with clang, AddressSanitizer + UndefinedBehaviorSanitizer (LeakSanitizer
+#     included) and the libFuzzer targets, into build-asan/;
+#  2. runs the GoogleTest suite there (the slow dataset evaluations are left to the normal build);
+#  3. runs each fuzz target for FUZZ_SECONDS (default 30), seeded with the released models and the
+#     regression inputs kept in modules/mlsd/fuzz/corpus/, and fails on any crash.
+#   scripts/reliability.sh          (after scripts/setup.sh)
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/.." && pwd)
+cd "$repo"
+build=${ASAN_BUILD_DIR:-build-asan}
+models=${MLSD_MODELS_DIR:-$repo/models}
+seconds=${FUZZ_SECONDS:-30}
+
+missing=()
+for p in clang libclang-rt-14-dev; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo=""; [ "$(id -u)" -eq 0 ] || sudo=sudo
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+scripts/fetch_models.sh "$models" >/dev/null
+
+CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMLSD_BUILD_FUZZERS=ON \
+  -DMLSD_MODELS_DIR="$models" >/dev/null
+cmake --build "$build" -j "$(nproc)"
+
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_odr_violation=0
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export LSAN_OPTIONS=suppressions=$repo/modules/mlsd/fuzz/lsan.supp:print_suppressions=0
+export MLSD_RSS_ITERATIONS=${MLSD_RSS_ITERATIONS:-200}
+echo "reliability: test suite under ASan + UBSan + LSan"
+ctest --test-dir "$build" --output-on-failure -j2 -E 'Mlsd_Eval'
+
+corpus=$(mktemp -d); trap 'rm -rf "$corpus"' EXIT
+for t in model_loader decode; do
+  mkdir -p "$corpus/$t"
+  cp modules/mlsd/fuzz/corpus/$t/* "$corpus/$t/" 2>/dev/null || true
+done
+cp "$models/mlsd_320x320_tiny.onnx" "$corpus/model_loader/"
+head -c 20000 /dev/zero >"$corpus/decode/zeros"
+for t in model_loader decode; do
+  rm -f "$build"/crash_${t}_*
+  echo "reliability: fuzzing $t for ${seconds}s"
+  "$build/modules/mlsd/fuzz/fuzz_$t" -max_total_time="$seconds" -max_len=3000000 -rss_limit_mb=4096 \
+    -timeout=60 -print_final_stats=1 -artifact_prefix="$build/crash_${t}_" "$corpus/$t" 2>&1 |
+    grep -E "^(#[0-9]+ +DONE|stat::number_of_executed_units|stat::average_exec_per_sec|==[0-9]+==ERROR|SUMMARY|INFO: Running with)" || true
+  # libFuzzer exits non-zero and leaves crash_* files on a finding.
+  if ls "$build"/crash_${t}_* >/dev/null 2>&1; then
+    echo "reliability: fuzz_$t found a crash: $(ls "$build"/crash_${t}_*)"; exit 1
+  fi
+done
+echo "reliability: passed"
