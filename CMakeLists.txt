@@ -19,8 +19,8 @@ set(MLSD_MODELS_DIR "${CMAKE_SOURCE_DIR}/models" CACHE PATH
 set(MLSD_TEST_DATA_PATH "${CMAKE_SOURCE_DIR}/../shared/testdata" CACHE PATH
     "Default test data folder (overridden at run time by the MLSD_TEST_DATA_PATH environment variable)")
 
-# ximgproc (libopencv-contrib-dev) is optional: the samples compare against its FastLineDetector.
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn OPTIONAL_COMPONENTS ximgproc)
+# Optional: ximgproc (libopencv-contrib-dev) for the FastLineDetector comparisons, videoio for mlsd_video.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn OPTIONAL_COMPONENTS ximgproc videoio)
 # OpenCV's ONNX importer is fed a graph we rewrite in memory; the rewrite uses ONNX's own
 # protobuf classes (Debian: libonnx-dev), which need protobuf first.
 find_package(Protobuf REQUIRED)
@@ -45,6 +45,20 @@ endif()
 
 if(MLSD_BUILD_SAMPLES)
   add_subdirectory(samples)
+endif()
+
+# API reference: cmake --build build --target doc (Debian's doxygen). Warnings are errors.
+find_package(Doxygen QUIET)
+if(DOXYGEN_FOUND)
+  set(MLSD_SOURCE_DIR "${CMAKE_SOURCE_DIR}")
+  set(MLSD_DOC_OUTPUT "${CMAKE_BINARY_DIR}/doc")
+  configure_file(doc/Doxyfile.in "${CMAKE_BINARY_DIR}/Doxyfile" @ONLY)
+  add_custom_target(doc
+    COMMAND ${CMAKE_COMMAND} -E make_directory "${MLSD_DOC_OUTPUT}"
+    COMMAND ${DOXYGEN_EXECUTABLE} "${CMAKE_BINARY_DIR}/Doxyfile"
+    WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}/doc"
+    COMMENT "API reference -> ${MLSD_DOC_OUTPUT}/html/index.html"
+    VERBATIM)
 endif()
 
 if(MLSD_BUILD_TESTS)

@@ -1,10 +1,18 @@
-# Samples link the module and imgcodecs only (no highgui: they write files, never open windows).
+# Samples link the module, imgcodecs and videoio only (no highgui: they write files, never open
+# windows). ximgproc (FastLineDetector) is used where the installed OpenCV has it.
 add_executable(mlsd_detect mlsd_detect.cpp)
 target_link_libraries(mlsd_detect PRIVATE opencv_mlsd opencv_imgcodecs)
 
-add_executable(mlsd_eval mlsd_eval.cpp)
-target_link_libraries(mlsd_eval PRIVATE opencv_mlsd opencv_imgcodecs)
-if(TARGET opencv_ximgproc)
-  target_link_libraries(mlsd_eval PRIVATE opencv_ximgproc)
-  target_compile_definitions(mlsd_eval PRIVATE HAVE_OPENCV_XIMGPROC)
+foreach(sample mlsd_eval compare_lsd)
+  add_executable(${sample} ${sample}.cpp)
+  target_link_libraries(${sample} PRIVATE opencv_mlsd opencv_imgcodecs)
+  if(TARGET opencv_ximgproc)
+    target_link_libraries(${sample} PRIVATE opencv_ximgproc)
+    target_compile_definitions(${sample} PRIVATE HAVE_OPENCV_XIMGPROC)
+  endif()
+endforeach()
+
+if(TARGET opencv_videoio)
+  add_executable(mlsd_video mlsd_video.cpp)
+  target_link_libraries(mlsd_video PRIVATE opencv_mlsd opencv_videoio)
 endif()

@@ -31,9 +31,10 @@ cmake --build "$build" -j "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_odr_violation=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions=$repo/modules/mlsd/fuzz/lsan.supp:print_suppressions=0
-export MLSD_RSS_ITERATIONS=${MLSD_RSS_ITERATIONS:-200}
 echo "reliability: test suite under ASan + UBSan + LSan"
-ctest --test-dir "$build" --output-on-failure -j2 -E 'Mlsd_Eval'
+# Left to the normal build: the dataset evaluations (slow here) and the RSS test (ASan's
+# quarantine holds freed memory, so RSS grows by design; LeakSanitizer checks leaks instead).
+ctest --test-dir "$build" --output-on-failure -j2 -E 'Mlsd_Eval|Mlsd_Memory'
 
 corpus=$(mktemp -d); trap 'rm -rf "$corpus"' EXIT
 for t in model_loader decode; do

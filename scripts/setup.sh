@@ -15,9 +15,9 @@ models=${MLSD_MODELS_DIR:-$repo/models}
 jobs=${JOBS:-$(nproc)}
 
 # Debian packages: the toolchain, OpenCV 4.6 (+ contrib for ximgproc), ONNX's protobuf classes,
-# GoogleTest, Google Benchmark, and opencv-doc for the sample images.
+# GoogleTest, Google Benchmark, opencv-doc for the sample images, doxygen for the API reference.
 pkgs=(build-essential cmake pkg-config libopencv-dev libopencv-contrib-dev libonnx-dev libprotobuf-dev
-      protobuf-compiler libgtest-dev libbenchmark-dev opencv-doc)
+      protobuf-compiler libgtest-dev libbenchmark-dev opencv-doc doxygen)
 command -v npm >/dev/null || pkgs+=(npm)
 missing=()
 for p in "${pkgs[@]}"; do

@@ -21,29 +21,30 @@ struct Candidate
     int index;  // row-major cell index
 };
 
-// Liang-Barsky clip of the segment to [0, w] x [0, h]; false when nothing is left.
-bool clipSegment(Vec4f& s, float w, float h)
+// Liang-Barsky clip of the segment to [0, w] x [0, h]; false when nothing is left. In double:
+// end points near FLT_MAX apart would overflow float differences into inf and 0 * inf = NaN.
+bool clipSegment(Vec4f& seg, double w, double h)
 {
-    const float x0 = s[0], y0 = s[1], dx = s[2] - s[0], dy = s[3] - s[1];
-    float t0 = 0.f, t1 = 1.f;
-    const float p[4] = {-dx, dx, -dy, dy};
-    const float q[4] = {x0, w - x0, y0, h - y0};
+    const double x0 = seg[0], y0 = seg[1], dx = double(seg[2]) - seg[0], dy = double(seg[3]) - seg[1];
+    double t0 = 0, t1 = 1;
+    const double p[4] = {-dx, dx, -dy, dy};
+    const double q[4] = {x0, w - x0, y0, h - y0};
     for (int i = 0; i < 4; i++)
     {
-        if (p[i] == 0.f)
+        if (p[i] == 0)
         {
-            if (q[i] < 0.f)
+            if (q[i] < 0)
                 return false;  // parallel to this edge and outside it
             continue;
         }
-        const float t = q[i] / p[i];
-        if (p[i] < 0.f) t0 = std::max(t0, t);
+        const double t = q[i] / p[i];
+        if (p[i] < 0) t0 = std::max(t0, t);
         else t1 = std::min(t1, t);
     }
     if (t0 > t1)
         return false;
-    s = Vec4f(std::min(std::max(x0 + t0 * dx, 0.f), w), std::min(std::max(y0 + t0 * dy, 0.f), h),
-              std::min(std::max(x0 + t1 * dx, 0.f), w), std::min(std::max(y0 + t1 * dy, 0.f), h));
+    auto clamp = [](double v, double hi) { return float(std::min(std::max(v, 0.0), hi)); };
+    seg = Vec4f(clamp(x0 + t0 * dx, w), clamp(y0 + t0 * dy, h), clamp(x0 + t1 * dx, w), clamp(y0 + t1 * dy, h));
     return true;
 }
 
@@ -199,9 +200,11 @@ void decodeSegments(InputArray _maps, Size inputSize, Size imageSize, const Line
         if (mergeMap > 0.f && isDuplicate(m, kept, mergeMap))
             continue;
         Vec4f s(m[0] * sx, m[1] * sy, m[2] * sx, m[3] * sy);
-        if (!std::isfinite(s[0]) || !std::isfinite(s[1]) || !std::isfinite(s[2]) || !std::isfinite(s[3]))
+        auto finite = [](const Vec4f& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) && std::isfinite(v[3]); };
+        // Maps from a broken model (or a fuzzer) can hold NaN and huge values: no such segment leaves.
+        if (!finite(s))
             continue;
-        if (params.clipToImage && !clipSegment(s, float(imageSize.width), float(imageSize.height)))
+        if (params.clipToImage && (!clipSegment(s, imageSize.width, imageSize.height) || !finite(s)))
             continue;
         if (mergeMap > 0.f)
             kept.push_back(m);

@@ -34,3 +34,27 @@ if(TARGET mlsd_eval)
                      ${MLSD_MODELS_DIR} ${MLSD_TEST_DATA_PATH} ${args})
   endforeach()
 endif()
+
+# Smoke tests of the samples (issue: samples and documentation).
+add_executable(sample_check tools/sample_check.cpp)
+target_link_libraries(sample_check PRIVATE opencv_imgcodecs opencv_imgproc)
+if(TARGET opencv_videoio)
+  target_link_libraries(sample_check PRIVATE opencv_videoio)
+  target_compile_definitions(sample_check PRIVATE HAVE_OPENCV_VIDEOIO)
+endif()
+if(TARGET compare_lsd)
+  add_test(NAME Mlsd_Samples.compare_lsd_on_shared_images
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/samples_smoke.sh compare $<TARGET_FILE:compare_lsd>
+                   $<TARGET_FILE:sample_check> ${MLSD_MODELS_DIR} ${MLSD_TEST_DATA_PATH})
+endif()
+if(TARGET mlsd_video)
+  add_test(NAME Mlsd_Samples.mlsd_video_on_a_sequence_of_shared_images
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/samples_smoke.sh video $<TARGET_FILE:mlsd_video>
+                   $<TARGET_FILE:sample_check> ${MLSD_MODELS_DIR} ${MLSD_TEST_DATA_PATH})
+endif()
+
+# The API reference builds with warnings as errors (every public symbol documented).
+if(TARGET doc)
+  add_test(NAME Mlsd_Doc.api_reference_builds_without_warnings
+           COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target doc)
+endif()

@@ -193,3 +193,34 @@ TEST(Mlsd_Decode, rejects_bad_maps_and_params)
 }
 
 }} // namespace
+
+namespace opencv_test { namespace {
+
+// Regression (found by fuzz_decode): end points ~2e38 apart overflowed the clip's float
+// differences into inf, and 0 * inf gave NaN coordinates.
+TEST(Mlsd_Decode, clipping_huge_segments_stays_finite)
+{
+    const int sz[] = {1, 16, 16, 16};
+    Mat m(4, sz, CV_32F, Scalar(0));
+    Mat(16, 16, CV_32F, m.ptr<float>(0, 7)).setTo(-20.f);
+    m.ptr<float>(0, 7)[8 * 16 + 8] = 3.f;
+    m.ptr<float>(0, 8)[8 * 16 + 8] = -2e38f;
+    m.ptr<float>(0, 10)[8 * 16 + 8] = 2e38f;
+    cv::mlsd::LineSegmentDetector::Params p;
+    p.lengthThreshold = 0.f;
+    std::vector<Vec4f> lines;
+    cv::mlsd::decodeSegments(m, Size(32, 32), Size(16, 16), p, lines);  // map px = image px
+    // At 1e38 magnitudes double cancellation leaves the clipped x anywhere in [0, 16]; what
+    // matters is a finite segment inside the image, on the row it crosses.
+    ASSERT_EQ(lines.size(), 1u);
+    for (int k = 0; k < 4; k++)
+    {
+        EXPECT_TRUE(std::isfinite(lines[0][k]));
+        EXPECT_GE(lines[0][k], 0.f);
+        EXPECT_LE(lines[0][k], 16.f);
+    }
+    EXPECT_EQ(lines[0][1], 8.f);
+    EXPECT_EQ(lines[0][3], 8.f);
+}
+
+}} // namespace

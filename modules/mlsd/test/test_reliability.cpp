@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <thread>
 
@@ -257,34 +258,45 @@ std::vector<Mat> sharedImages()
     return r;
 }
 
+// Runs 8 threads, thread t detecting on every image @p rounds times (starting at image t) with
+// the detector @p detectorFor(t) gives; returns how many results differ from @p expected.
+// A thread that throws counts as one more failure in @p failures.
+int mismatchesInEightThreads(const std::vector<Mat>& images, const std::vector<std::vector<Vec4f> >& expected,
+                             const std::function<Ptr<cv::mlsd::LineSegmentDetector>(int)>& detectorFor, int rounds,
+                             int& failures)
+{
+    std::atomic<int> mismatches(0), failed(0);
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 8; t++)
+        threads.emplace_back([&, t]() {
+            try
+            {
+                Ptr<cv::mlsd::LineSegmentDetector> lsd = detectorFor(t);
+                for (int k = 0; k < rounds; k++)
+                    for (size_t i = 0; i < images.size(); i++)
+                    {
+                        const size_t j = (i + t) % images.size();
+                        std::vector<Vec4f> lines;
+                        lsd->detect(images[j], lines);
+                        if (lines != expected[j]) mismatches++;
+                    }
+            }
+            catch (...) { failed++; }
+        });
+    for (std::thread& th : threads) th.join();
+    failures = failed.load();
+    return mismatches.load();
+}
+
 TEST(Mlsd_Concurrency, eight_threads_with_own_detectors_match_sequential)
 {
     const std::vector<Mat> images = sharedImages();
     Ptr<cv::mlsd::LineSegmentDetector> seq = tinyDetector();
     std::vector<std::vector<Vec4f> > expected(images.size());
     for (size_t i = 0; i < images.size(); i++) seq->detect(images[i], expected[i]);
-
-    std::atomic<int> mismatches(0), failures(0);
-    std::vector<std::thread> threads;
-    for (int t = 0; t < 8; t++)
-        threads.emplace_back([&, t]() {
-            try
-            {
-                Ptr<cv::mlsd::LineSegmentDetector> own = tinyDetector();
-                for (int k = 0; k < 3; k++)
-                    for (size_t i = 0; i < images.size(); i++)
-                    {
-                        const size_t j = (i + t) % images.size();
-                        std::vector<Vec4f> lines;
-                        own->detect(images[j], lines);
-                        if (lines != expected[j]) mismatches++;
-                    }
-            }
-            catch (...) { failures++; }
-        });
-    for (std::thread& th : threads) th.join();
-    EXPECT_EQ(failures.load(), 0);
-    EXPECT_EQ(mismatches.load(), 0);
+    int failures = 0;
+    EXPECT_EQ(mismatchesInEightThreads(images, expected, [](int) { return tinyDetector(); }, 3, failures), 0);
+    EXPECT_EQ(failures, 0);
 }
 
 TEST(Mlsd_Concurrency, one_detector_shared_by_eight_threads_is_serialised)
@@ -293,25 +305,9 @@ TEST(Mlsd_Concurrency, one_detector_shared_by_eight_threads_is_serialised)
     Ptr<cv::mlsd::LineSegmentDetector> shared = tinyDetector();
     std::vector<std::vector<Vec4f> > expected(images.size());
     for (size_t i = 0; i < images.size(); i++) shared->detect(images[i], expected[i]);
-    std::atomic<int> mismatches(0), failures(0);
-    std::vector<std::thread> threads;
-    for (int t = 0; t < 8; t++)
-        threads.emplace_back([&, t]() {
-            try
-            {
-                for (size_t i = 0; i < images.size(); i++)
-                {
-                    const size_t j = (i + t) % images.size();
-                    std::vector<Vec4f> lines;
-                    shared->detect(images[j], lines);
-                    if (lines != expected[j]) mismatches++;
-                }
-            }
-            catch (...) { failures++; }
-        });
-    for (std::thread& th : threads) th.join();
-    EXPECT_EQ(failures.load(), 0);
-    EXPECT_EQ(mismatches.load(), 0);
+    int failures = 0;
+    EXPECT_EQ(mismatchesInEightThreads(images, expected, [&](int) { return shared; }, 1, failures), 0);
+    EXPECT_EQ(failures, 0);
 }
 
 TEST(Mlsd_Determinism, bit_identical_across_runs_and_thread_counts)

@@ -11,12 +11,12 @@
 /**
 @defgroup mlsd M-LSD: deep line segment detection
 
-M-LSD @cite Gu2022MLSD is a light-weight network that predicts, for every cell of a map at half
+M-LSD (Gu et al., AAAI 2022) is a light-weight network that predicts, for every cell of a map at half
 the input resolution, how likely the cell is the centre of a line segment and the displacements
 from that centre to the segment's two end points ("tri-points" representation, after
-TP-LSD @cite Huang2020TPLSD). This module runs the four released M-LSD models (tiny and large,
+TP-LSD (Huang et al., ECCV 2020)). This module runs the four released M-LSD models (tiny and large,
 320x320 and 512x512 input) through cv::dnn and returns segments where
-cv::LineSegmentDetector (LSD @cite GromponeVonGioi2010LSD) would, so that it can replace it
+cv::LineSegmentDetector (LSD (Grompone von Gioi et al., TPAMI 2010)) would, so that it can replace it
 behind a `cv::Ptr<cv::LineSegmentDetector>`.
 
 Coordinate convention: segments are in pixels of the image passed to detect(), computed exactly as
@@ -101,12 +101,15 @@ public:
 
         /** @brief The evaluation preset: top-K 1000, score > 0, no length threshold, no clipping.
             With these settings the official weights reproduce the paper's sAP figures; the
-            display defaults drop the low-score segments that recall needs. */
+            display defaults drop the low-score segments that recall needs.
+            @return the defaults with those four fields changed. */
         static Params forEvaluation();
 
-        /** @brief Reads the fields present in @p fn (names as the members); absent ones keep their value. */
+        /** @brief Reads the fields present in @p fn (names as the members); absent ones keep their value.
+            @param fn a map node, e.g. `fs["params"]`; an empty node changes nothing. */
         void read(const FileNode& fn);
-        /** @brief Writes all fields, under the members' names. */
+        /** @brief Writes all fields, under the members' names.
+            @param fs storage open for writing, positioned inside a map. */
         void write(FileStorage& fs) const;
     };
 
@@ -136,21 +139,33 @@ public:
     */
     CV_WRAP virtual void detectWithScores(InputArray image, OutputArray lines, OutputArray scores) = 0;
 
-    /** @brief Draws segments on @p image, exactly as cv::LineSegmentDetector::drawSegments. */
+    /** @brief Draws segments on @p image, exactly as cv::LineSegmentDetector::drawSegments.
+    @param image the image to draw on (gray images are converted to BGR, as imgproc does).
+    @param lines segments as returned by detect(). */
     CV_WRAP virtual void drawSegments(InputOutputArray image, InputArray lines) CV_OVERRIDE = 0;
 
-    /** @brief Compares two sets of segments, exactly as cv::LineSegmentDetector::compareSegments. */
+    /** @brief Compares two sets of segments, exactly as cv::LineSegmentDetector::compareSegments.
+    @param size the image size the segments belong to.
+    @param lines1 first set (drawn in blue).
+    @param lines2 second set (drawn in red).
+    @param image optional output showing both sets.
+    @return the number of non-overlapping pixels. */
     CV_WRAP virtual int compareSegments(const Size& size, InputArray lines1, InputArray lines2,
                                         InputOutputArray image = noArray()) CV_OVERRIDE = 0;
 
-    /** @brief The current settings. */
+    /** @brief The current settings.
+    @return a copy of the detector's Params. */
     CV_WRAP virtual Params getParams() const = 0;
-    /** @brief Replaces the settings; throws cv::Exception when a field is out of range. */
+    /** @brief Replaces the settings; throws cv::Exception when a field is out of range (the old
+    settings then stay).
+    @param params the new settings. */
     CV_WRAP virtual void setParams(const Params& params) = 0;
 
-    /** @brief The model's input size S x S, read from the model graph (Params::inputSize may override it). */
+    /** @brief The model's input size, read from the model graph (Params::inputSize may override it).
+    @return S x S: 320x320 or 512x512 for the released models. */
     CV_WRAP virtual Size getInputSize() const = 0;
-    /** @brief `"tiny"` or `"large"`, read from the model graph (its number of weights). */
+    /** @brief The model variant, read from the model graph (its number of weights).
+    @return `"tiny"` (M-LSD-tiny, ~0.6M weights) or `"large"` (M-LSD, ~1.5M). */
     CV_WRAP virtual String getModelVariant() const = 0;
 };
 
@@ -159,6 +174,7 @@ public:
 @param model path of the ONNX file (e.g. `mlsd_512x512_large.onnx`). Its input size and variant
        are read from the graph, not from the name.
 @param params detection settings.
+@return the detector, ready to use.
 @throws cv::Exception when the file is missing or unreadable, is not ONNX, is not an M-LSD graph,
         or cv::dnn cannot run it; the message says which.
 */

@@ -13,7 +13,7 @@ namespace mlsd {
 //! @addtogroup mlsd
 //! @{
 
-/** @brief Structural average precision (sAP) of line segments, as L-CNN @cite Zhou2019LCNN defines it.
+/** @brief Structural average precision (sAP) of line segments, as L-CNN (Zhou et al., ICCV 2019) defines it.
 
 Add one image at a time, then compute(). For every image, predictions and ground truth are
 rescaled to a 128 x 128 frame (x by 128 / width, y by 128 / height). The distance of a prediction
@@ -41,10 +41,12 @@ public:
     CV_WRAP void add(const std::vector<Vec4f>& predictions, const std::vector<float>& scores,
                      const std::vector<Vec4f>& groundTruth, Size imageSize);
 
-    /** @brief AP for each threshold, in [0, 1] (0 when there is no ground truth). */
+    /** @brief The structural AP over all images added.
+    @return AP for each threshold, in [0, 1] (0 when there is no ground truth). */
     CV_WRAP std::vector<double> compute() const;
 
-    /** @brief Number of images added. */
+    /** @brief How many images were added.
+    @return the number of add() calls. */
     CV_WRAP int imageCount() const { return images; }
 
 private:
@@ -71,14 +73,21 @@ public:
     /** @param scoreThresholds the thresholds swept (predictions with score >= t are drawn). */
     CV_WRAP explicit PixelFScore(const std::vector<float>& scoreThresholds = defaultThresholds());
 
-    /** @brief Adds one image (segments in image pixels; @p scores one per prediction). */
+    /** @brief Adds one image.
+    @param predictions predicted segments in image pixels.
+    @param scores one score per prediction, in [0, 1].
+    @param groundTruth ground-truth segments in image pixels.
+    @param imageSize the image's size (the raster size). */
     CV_WRAP void add(const std::vector<Vec4f>& predictions, const std::vector<float>& scores,
                      const std::vector<Vec4f>& groundTruth, Size imageSize);
 
-    /** @brief The best F-score over the thresholds, in [0, 1]; @p bestThreshold receives its threshold. */
+    /** @brief The best F-score over the thresholds.
+    @param bestThreshold if not null, receives the threshold that gave it.
+    @return the F-score in [0, 1]. */
     CV_WRAP double compute(CV_OUT float* bestThreshold = nullptr) const;
 
-    /** @brief 0, 0.01, 0.02, 0.05, 0.10, ..., 0.95: scores are expected in [0, 1]. */
+    /** @brief The default thresholds swept.
+    @return 0, 0.01, 0.02, 0.05, 0.10, ..., 0.95 (scores are expected in [0, 1]). */
     static std::vector<float> defaultThresholds();
 
 private:

@@ -1,0 +1,236 @@
+// compare_lsd: M-LSD models next to classical LSD (and FLD when OpenCV has ximgproc).
+//
+//   compare_lsd --models M1.onnx[,M2.onnx...] --input IMG_OR_DIR --output DIR [--runs N]
+//               [--panel-height H] [--ext png|jpg]
+//
+// For every image (one at a time, so a folder of hundreds is fine) it runs each method N times,
+// writes DIR/<image>_compare.png (a labelled panel per method: name, segments, median ms) and,
+// at the end, DIR/summary.md (per method: mean segments per image, median ms, mean segments
+// longer than 10% of the image diagonal). Progress on stderr.
+
+#include <opencv2/mlsd.hpp>
+#include "sample_utils.hpp"
+
+#include <opencv2/core/utils/filesystem.hpp>
+#include <opencv2/core/utils/logger.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#ifdef HAVE_OPENCV_XIMGPROC
+#include <opencv2/ximgproc/fast_line_detector.hpp>
+#endif
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace {
+
+using sample::die;
+using sample::parseNumber;
+
+const char* kUsage =
+    "usage: compare_lsd --models M1.onnx[,M2.onnx...] --input IMG_OR_DIR --output DIR [--runs N] [--panel-height H] [--ext png|jpg]\n"
+    "  --models   comma-separated M-LSD ONNX models\n"
+    "  --input    an image, or a folder of images (jpg, jpeg, png, bmp, tif, tiff)\n"
+    "  --output   folder for <image>_compare.png and summary.md (created if missing)\n"
+    "  --runs N   time each method N times per image, report the median (default 3)\n"
+    "  --panel-height H   height of each method's panel (default 360)\n"
+    "  --ext png|jpg      format of the comparison images (default png)\n";
+
+int kPanelHeight = 360;  // each method's panel, the image scaled to this height (--panel-height)
+
+struct Method
+{
+    typedef std::function<void(const cv::Mat& bgr, const cv::Mat& gray, std::vector<cv::Vec4f>& lines)> Detect;
+    Method(const std::string& n, const Detect& d) : name(n), detect(d) {}
+    std::string name;
+    Detect detect;
+    std::vector<double> ms;      // every timed run, all images
+    double segments = 0, longSegments = 0;
+};
+
+double median(std::vector<double> v)
+{
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+std::vector<std::string> split(const std::string& s, char sep)
+{
+    std::vector<std::string> r;
+    size_t start = 0;
+    while (start <= s.size())
+    {
+        size_t end = s.find(sep, start);
+        if (end == std::string::npos) end = s.size();
+        if (end > start) r.push_back(s.substr(start, end - start));
+        start = end + 1;
+    }
+    return r;
+}
+
+std::vector<std::string> listImages(const std::string& input)
+{
+    if (!cv::utils::fs::exists(input))
+        die("input '" + input + "' does not exist");
+    if (!cv::utils::fs::isDirectory(input))
+        return {input};
+    std::vector<std::string> all, images;
+    cv::utils::fs::glob(input, "*", all, false, false);
+    for (const std::string& f : all)
+    {
+        std::string ext = f.substr(f.find_last_of('.') + 1);
+        std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+        if (ext == "jpg" || ext == "jpeg" || ext == "png" || ext == "bmp" || ext == "tif" || ext == "tiff")
+            images.push_back(f);
+    }
+    std::sort(images.begin(), images.end());
+    if (images.empty())
+        die("no image files in '" + input + "'");
+    return images;
+}
+
+std::string baseName(const std::string& path)
+{
+    const size_t slash = path.find_last_of('/');
+    std::string b = slash == std::string::npos ? path : path.substr(slash + 1);
+    const size_t dot = b.find_last_of('.');
+    return dot == std::string::npos ? b : b.substr(0, dot);
+}
+
+// The image at panel height with the segments drawn, under a label bar.
+cv::Mat panel(const cv::Mat& bgr, const std::vector<cv::Vec4f>& lines, const std::string& label)
+{
+    const double s = double(kPanelHeight) / bgr.rows;
+    cv::Mat body;
+    cv::resize(bgr, body, cv::Size(std::max(1, int(std::lround(bgr.cols * s))), kPanelHeight), 0, 0, cv::INTER_AREA);
+    for (const cv::Vec4f& l : lines)
+        cv::line(body, cv::Point2f(l[0] * float(s), l[1] * float(s)), cv::Point2f(l[2] * float(s), l[3] * float(s)),
+                 cv::Scalar(0, 0, 255), 1, cv::LINE_AA);
+    cv::Mat out(kPanelHeight + 30, std::max(body.cols, 260), CV_8UC3, cv::Scalar(255, 255, 255));
+    body.copyTo(out(cv::Rect(0, 30, body.cols, body.rows)));
+    cv::putText(out, label, cv::Point(6, 21), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    return out;
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    sample::toolName() = "compare_lsd";
+    std::string models, input, output;
+    int runs = 3;
+    std::string ext = "png";
+    for (int i = 1; i < argc; i++)
+    {
+        const std::string a = argv[i];
+        auto value = [&]() -> std::string {
+            if (i + 1 >= argc) die("missing value for " + a, 2);
+            return argv[++i];
+        };
+        if (a == "--models") models = value();
+        else if (a == "--input") input = value();
+        else if (a == "--output") output = value();
+        else if (a == "--runs") runs = int(parseNumber(a, value()));
+        else if (a == "--panel-height") kPanelHeight = int(parseNumber(a, value()));
+        else if (a == "--ext") ext = value();
+        else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
+        else die("unknown argument '" + a + "' (see --help)", 2);
+    }
+    if (models.empty() || input.empty() || output.empty())
+        die("--models, --input and --output are required (see --help)", 2);
+    if (runs < 1)
+        die("--runs must be >= 1", 2);
+    if (kPanelHeight < 32 || kPanelHeight > 4096)
+        die("--panel-height must be in [32, 4096]", 2);
+    if (ext != "png" && ext != "jpg")
+        die("--ext must be png or jpg", 2);
+
+    try
+    {
+        cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+        const std::vector<std::string> images = listImages(input);
+        if (!cv::utils::fs::createDirectories(output))
+            die("cannot create output folder '" + output + "'");
+
+        std::vector<Method> methods;
+        for (const std::string& m : split(models, ','))
+        {
+            cv::Ptr<cv::mlsd::LineSegmentDetector> d = cv::mlsd::createLineSegmentDetector(m);
+            methods.push_back(Method("M-LSD " + d->getModelVariant() + " " + std::to_string(d->getInputSize().width),
+                               [d](const cv::Mat& bgr, const cv::Mat&, std::vector<cv::Vec4f>& l) { d->detect(bgr, l); }));
+        }
+        if (methods.empty())
+            die("--models names no model");
+        cv::Ptr<cv::LineSegmentDetector> lsd = cv::createLineSegmentDetector();
+        methods.push_back(Method("LSD", [lsd](const cv::Mat&, const cv::Mat& g, std::vector<cv::Vec4f>& l) { lsd->detect(g, l); }));
+#ifdef HAVE_OPENCV_XIMGPROC
+        cv::Ptr<cv::ximgproc::FastLineDetector> fld = cv::ximgproc::createFastLineDetector();
+        methods.push_back(Method("FLD", [fld](const cv::Mat&, const cv::Mat& g, std::vector<cv::Vec4f>& l) { fld->detect(g, l); }));
+#endif
+
+        for (size_t i = 0; i < images.size(); i++)
+        {
+            cv::Mat bgr = cv::imread(images[i], cv::IMREAD_COLOR), gray;
+            if (bgr.empty())
+                die("cannot read image '" + images[i] + "'");
+            cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+            const double longLen = 0.1 * std::hypot(bgr.cols, bgr.rows);
+            std::vector<cv::Mat> panels;
+            for (Method& m : methods)
+            {
+                std::vector<cv::Vec4f> lines;
+                std::vector<double> ms;
+                for (int r = 0; r < runs; r++)
+                {
+                    const auto t0 = std::chrono::steady_clock::now();
+                    m.detect(bgr, gray, lines);
+                    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+                }
+                m.ms.insert(m.ms.end(), ms.begin(), ms.end());
+                m.segments += double(lines.size());
+                for (const cv::Vec4f& l : lines)
+                    m.longSegments += std::hypot(l[2] - l[0], l[3] - l[1]) > longLen ? 1 : 0;
+                char label[160];
+                std::snprintf(label, sizeof(label), "%s: %zu segments, %.1f ms", m.name.c_str(), lines.size(), median(ms));
+                panels.push_back(panel(bgr, lines, label));
+            }
+            int width = 0;
+            for (const cv::Mat& p : panels) width += p.cols;
+            cv::Mat sheet(panels[0].rows, width, CV_8UC3);
+            for (int x = 0, k = 0; k < int(panels.size()); x += panels[k].cols, k++)
+                panels[k].copyTo(sheet(cv::Rect(x, 0, panels[k].cols, panels[k].rows)));
+            const std::string out = output + "/" + baseName(images[i]) + "_compare." + ext;
+            if (!cv::imwrite(out, sheet, {cv::IMWRITE_JPEG_QUALITY, 90}))
+                die("cannot write '" + out + "'");
+            std::fprintf(stderr, "compare_lsd: %zu/%zu %s\n", i + 1, images.size(), images[i].c_str());
+        }
+
+        const std::string summary = output + "/summary.md";
+        std::ofstream md(summary);
+        if (!md)
+            die("cannot write '" + summary + "'");
+        const double n = double(images.size());
+        md << "Input: `" << input << "` (" << images.size() << " image" << (images.size() > 1 ? "s" : "") << "), "
+           << runs << " run" << (runs > 1 ? "s" : "") << " per image, " << cv::getNumThreads() << " threads.\n\n";
+        md << "| method | lines | median ms | lines longer than 10% of the diagonal |\n|---|---|---|---|\n";
+        char row[256];
+        for (const Method& m : methods)
+        {
+            std::snprintf(row, sizeof(row), "| %s | %.1f | %.1f | %.1f |\n", m.name.c_str(), m.segments / n, median(m.ms), m.longSegments / n);
+            md << row;
+        }
+        if (!md)
+            die("writing '" + summary + "' failed");
+        std::cout << "compare_lsd: wrote " << images.size() << " comparison image(s) and " << summary << std::endl;
+    }
+    catch (const cv::Exception& e)
+    {
+        die(e.err);
+    }
+    return 0;
+}

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Regenerates every picture under doc/images and the model table of doc/tutorial.md, with the
+# samples themselves (after scripts/setup.sh). Each command is also printed next to its picture.
+#   scripts/make_doc_images.sh [BUILD_DIR]
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/.." && pwd)
+cd "$repo"
+b=${1:-build}/samples
+m=${MLSD_MODELS_DIR:-models}
+img=/usr/share/doc/opencv-doc/examples/data
+out=doc/images
+mkdir -p "$out"
+
+run() { echo "+ $*"; "$@" >/dev/null; }
+
+# README: the classic LSD demo image, two M-LSD models next to LSD and FLD.
+run "$b/compare_lsd" --models "$m/mlsd_320x320_tiny.onnx,$m/mlsd_512x512_large.onnx" --input "$img/building.jpg" \
+    --output "$out" --panel-height 240 --ext jpg --runs 1
+rm -f "$out/summary.md"
+run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --output "$out/building_mlsd_512_large.jpg"
+
+# Tutorial: one knob at a time on home.jpg with 512 large.
+h="$img/home.jpg"
+run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --output "$out/home_default.jpg"
+run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --score 0.05 --output "$out/home_score_0.05.jpg"
+run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --score 0.3 --output "$out/home_score_0.3.jpg"
+run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --length 5 --output "$out/home_length_5.jpg"
+run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --length 40 --output "$out/home_length_40.jpg"
+run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --topk 20 --output "$out/home_topk_20.jpg"
+
+# Tutorial: choosing a model (speed and segment counts on the shared images).
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+run "$b/compare_lsd" --models "$m/mlsd_320x320_tiny.onnx,$m/mlsd_320x320_large.onnx,$m/mlsd_512x512_tiny.onnx,$m/mlsd_512x512_large.onnx" \
+    --input "${MLSD_TEST_DATA_PATH:-../shared/testdata}/images" --output "$tmp" --runs 5
+cat "$tmp/summary.md"
+ls -l "$out"
