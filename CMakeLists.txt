@@ -46,6 +46,10 @@ endif()
 if(MLSD_BUILD_SAMPLES)
   add_subdirectory(samples)
 endif()
+option(MLSD_BUILD_PERF "Build the benchmarks (perf_mlsd, mlsd_speed)" ON)
+if(MLSD_BUILD_PERF)
+  add_subdirectory(modules/mlsd/perf)
+endif()
 
 # API reference: cmake --build build --target doc (Debian's doxygen). Warnings are errors.
 find_package(Doxygen QUIET)

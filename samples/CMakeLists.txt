@@ -16,3 +16,8 @@ if(TARGET opencv_videoio)
   add_executable(mlsd_video mlsd_video.cpp)
   target_link_libraries(mlsd_video PRIVATE opencv_mlsd opencv_videoio)
 endif()
+
+install(TARGETS mlsd_detect mlsd_eval compare_lsd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET mlsd_video)
+  install(TARGETS mlsd_video RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

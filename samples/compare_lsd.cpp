@@ -152,7 +152,7 @@ int main(int argc, char** argv)
 
     try
     {
-        cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+        cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
         const std::vector<std::string> images = listImages(input);
         if (!cv::utils::fs::createDirectories(output))
             die("cannot create output folder '" + output + "'");

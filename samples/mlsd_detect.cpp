@@ -1,7 +1,7 @@
 // mlsd_detect: detect line segments in one image with an M-LSD model.
 //
 //   mlsd_detect --model M.onnx [--input IMG] [--output out.png] [--json out.json]
-//               [--score 0.1] [--length 20] [--topk 200] [--no-clip]
+//               [--score 0.1] [--length 20] [--topk 200] [--no-clip] [--size S] [--aspect]
 //               [--repeat N] [--threads T]
 //
 // Exit 0 on success; on bad input a one-line message on stderr and a non-zero exit.
@@ -30,7 +30,8 @@ const char* kDefaultImage = "/usr/share/doc/opencv-doc/examples/data/building.jp
 
 const char* kUsage =
     "usage: mlsd_detect --model M.onnx [--input IMG] [--output out.png] [--json out.json]\n"
-    "                   [--score S] [--length L] [--topk K] [--no-clip] [--repeat N] [--threads T]\n"
+    "                   [--score S] [--length L] [--topk K] [--no-clip] [--size S] [--aspect]\n"
+    "                   [--repeat N] [--threads T]\n"
     "  --model M     M-LSD ONNX model (e.g. models/mlsd_512x512_large.onnx)\n"
     "  --input IMG   image to read (default: OpenCV's building.jpg from Debian's opencv-doc)\n"
     "  --output P    write the image with the segments drawn (PNG, JPEG, ...)\n"
@@ -40,6 +41,8 @@ const char* kUsage =
     "                (default 20; that is 2*L pixels of the network input)\n"
     "  --topk K      consider the K best centres (default 200)\n"
     "  --no-clip     keep segments exactly as the official pipeline returns them, unclipped\n"
+    "  --size S      run the network at S x S (multiple of 32) instead of the model's size\n"
+    "  --aspect      run at the image's aspect ratio (longer side kept) instead of stretching\n"
     "  --repeat N    time N detect() calls after 3 warm-ups; prints 'median_ms: <v>' last\n"
     "  --threads T   cv::setNumThreads(T) before detecting\n";
 
@@ -66,6 +69,8 @@ int main(int argc, char** argv)
         else if (a == "--length") params.lengthThreshold = float(2.0 * parseNumber(a, value()));
         else if (a == "--topk") params.topK = int(parseNumber(a, value()));
         else if (a == "--no-clip") params.clipToImage = false;
+        else if (a == "--size") { const int v = int(parseNumber(a, value())); params.inputSize = cv::Size(v, v); }
+        else if (a == "--aspect") params.keepAspectRatio = true;
         else if (a == "--repeat") repeat = int(parseNumber(a, value()));
         else if (a == "--threads") threads = int(parseNumber(a, value()));
         else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
@@ -79,7 +84,7 @@ int main(int argc, char** argv)
     try
     {
         // Failures are reported in one line below; OpenCV's own warnings would only repeat them.
-        cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+        cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
         if (threads >= 0)
             cv::setNumThreads(threads);
         cv::Mat image = cv::imread(input, cv::IMREAD_COLOR);

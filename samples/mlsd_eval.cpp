@@ -158,7 +158,7 @@ int main(int argc, char** argv)
 
     try
     {
-        cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+        cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
         std::vector<Entry> entries;
         {
             cv::FileStorage fs = openJsonArray(gtPath, "ground truth");

@@ -61,7 +61,7 @@ int main(int argc, char** argv)
 
     try
     {
-        cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+        cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
         cv::Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(model);
         cv::VideoCapture cap(input, isPattern(input) ? cv::CAP_IMAGES : cv::CAP_ANY);
         if (!cap.isOpened())

@@ -20,7 +20,11 @@ inline std::string& toolName()
 //! One line on stderr, then exit: 1 for bad input or failures, 2 for bad usage.
 [[noreturn]] inline void die(const std::string& msg, int code = 1)
 {
-    std::cerr << toolName() << ": " << msg << std::endl;
+    // One line, whatever the message: OpenCV's nested errors span several.
+    std::string line;
+    for (char c : msg)
+        line += (c == '\n' || c == '\r') ? ' ' : c;
+    std::cerr << toolName() << ": " << line << std::endl;
     std::exit(code);
 }
 

@@ -15,9 +15,11 @@ models=${MLSD_MODELS_DIR:-$repo/models}
 jobs=${JOBS:-$(nproc)}
 
 # Debian packages: the toolchain, OpenCV 4.6 (+ contrib for ximgproc), ONNX's protobuf classes,
-# GoogleTest, Google Benchmark, opencv-doc for the sample images, doxygen for the API reference.
+# GoogleTest, Google Benchmark, opencv-doc for the sample images, doxygen for the API reference,
+# and Debian's PyTorch stack for training/ (used through /usr/bin/python3).
 pkgs=(build-essential cmake pkg-config libopencv-dev libopencv-contrib-dev libonnx-dev libprotobuf-dev
-      protobuf-compiler libgtest-dev libbenchmark-dev opencv-doc doxygen)
+      protobuf-compiler libgtest-dev libbenchmark-dev opencv-doc doxygen
+      python3-torch python3-onnx python3-opencv python3-numpy python3-pytest)
 command -v npm >/dev/null || pkgs+=(npm)
 missing=()
 for p in "${pkgs[@]}"; do

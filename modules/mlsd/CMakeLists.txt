@@ -29,4 +29,25 @@ target_link_libraries(opencv_mlsd
   PUBLIC opencv_core opencv_imgproc opencv_dnn
   PRIVATE onnx_proto)
 target_compile_options(opencv_mlsd PRIVATE -Wall -Wextra)
-set_target_properties(opencv_mlsd PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+set_target_properties(opencv_mlsd PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0 EXPORT_NAME mlsd)
+target_include_directories(opencv_mlsd PUBLIC $<INSTALL_INTERFACE:include/opencv4>)
+
+# Install: library, headers beside OpenCV's (include/opencv4/opencv2/mlsd.hpp), a CMake package
+# (find_package(mlsd) -> mlsd::mlsd, which brings OpenCV along) and a pkg-config file.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS opencv_mlsd EXPORT mlsdTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/opencv2 DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/opencv4)
+set(mlsd_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/mlsd)
+install(EXPORT mlsdTargets NAMESPACE mlsd:: DESTINATION ${mlsd_cmake_dir})
+configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/mlsdConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/mlsdConfig.cmake INSTALL_DESTINATION ${mlsd_cmake_dir})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mlsdConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mlsdConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/mlsdConfigVersion.cmake
+        DESTINATION ${mlsd_cmake_dir})
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/mlsd.pc.in ${CMAKE_CURRENT_BINARY_DIR}/mlsd.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mlsd.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -19,7 +19,9 @@
 //     only reads attributes and asserts a single input.
 //  6. Resize whose sizes come from Shape -> Slice -> Concat(hw) gets constant scales
 //     (hw / input hw): the importer would freeze the sizes for the input size of the file.
-//  7. Nodes and initializers nothing reads any more are dropped, with the stale value_info.
+//  7. Pad's omitted or zero fill-value input (PyTorch exports) is dropped: the importer reads it
+//     as a constant even when it is omitted.
+//  8. Nodes and initializers nothing reads any more are dropped, with the stale value_info.
 
 #include "precomp.hpp"
 
@@ -164,6 +166,7 @@ public:
         prune();
         foldConstantSplitConcat();
         clipInputsToAttributes();
+        padDropDefaultValue();
         resizeSizesToScales();
         prune();
         g.clear_value_info();
@@ -485,6 +488,27 @@ private:
             }
             else
                 i++;
+        }
+    }
+
+    // Pad's optional third input (the fill value): OpenCV 4.6's importer reads it as a blob even
+    // when it is omitted (""), as PyTorch's opset-11 export writes it. Zero is the default fill.
+    void padDropDefaultValue()
+    {
+        for (auto& n : *g.mutable_node())
+        {
+            if (n.op_type() != "Pad" || n.input_size() < 3)
+                continue;
+            const std::string& v = n.input(2);
+            if (!v.empty())
+            {
+                if (!isConst(v))
+                    fail(what, "Pad node '" + n.name() + "' has a computed fill value; not supported");
+                std::vector<double> fill = tensorValues(*consts[v], what);
+                if (fill.size() > 1 || (fill.size() == 1 && fill[0] != 0))
+                    continue;  // a real fill value: left to the importer
+            }
+            n.mutable_input()->DeleteSubrange(2, n.input_size() - 2);
         }
     }
 

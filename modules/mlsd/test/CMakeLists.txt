@@ -58,3 +58,23 @@ if(TARGET doc)
   add_test(NAME Mlsd_Doc.api_reference_builds_without_warnings
            COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target doc)
 endif()
+
+# cmake --install into a temporary prefix, then a downstream project with find_package(mlsd).
+add_test(NAME Mlsd_Install.downstream_project_builds_and_runs
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_check.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${MLSD_MODELS_DIR})
+
+# Training side (training/, Debian's python3-torch): its pytest suite, and its ONNX export
+# loaded by this module.
+find_program(MLSD_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(MLSD_SYSTEM_PYTHON)
+  add_test(NAME Mlsd_Training.pytest
+           COMMAND ${MLSD_SYSTEM_PYTHON} -m pytest -q training/tests
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(Mlsd_Training.pytest PROPERTIES
+    ENVIRONMENT "MLSD_MODELS_DIR=${MLSD_MODELS_DIR};MLSD_TEST_DATA_PATH=${MLSD_TEST_DATA_PATH}")
+  if(TARGET mlsd_detect)
+    add_test(NAME Mlsd_Training.exported_model_loads_and_matches_official
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/training_export_check.sh $<TARGET_FILE:mlsd_detect>
+                     ${CMAKE_SOURCE_DIR} ${MLSD_MODELS_DIR} ${MLSD_TEST_DATA_PATH})
+  endif()
+endif()

@@ -1,0 +1,121 @@
+// Benchmarks (Google Benchmark): detect() end to end per model on building.jpg, and its parts
+// (pre-processing, network, decode), at 1 and 2 threads.
+//   build/modules/mlsd/perf/perf_mlsd [--benchmark_filter=...]
+// Models from $MLSD_MODELS_DIR (default: the build's models folder), image from $MLSD_IMAGE
+// (default: Debian opencv-doc's building.jpg).
+
+#include "opencv2/mlsd.hpp"
+#include "../src/mlsd_stages.hpp"
+
+#include <benchmark/benchmark.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include <cstdlib>
+#include <string>
+
+#ifndef MLSD_MODELS_DEFAULT
+#define MLSD_MODELS_DEFAULT "models"
+#endif
+
+namespace {
+
+const char* kModels[] = {"mlsd_320x320_tiny.onnx", "mlsd_320x320_large.onnx", "mlsd_512x512_tiny.onnx",
+                         "mlsd_512x512_large.onnx"};
+
+std::string modelPath(int i)
+{
+    const char* dir = std::getenv("MLSD_MODELS_DIR");
+    return std::string(dir && *dir ? dir : MLSD_MODELS_DEFAULT) + "/" + kModels[i];
+}
+
+const cv::Mat& image()
+{
+    static cv::Mat img = [] {
+        const char* p = std::getenv("MLSD_IMAGE");
+        cv::Mat m = cv::imread(p && *p ? p : "/usr/share/doc/opencv-doc/examples/data/building.jpg", cv::IMREAD_COLOR);
+        if (m.empty())
+            std::abort();
+        return m;
+    }();
+    return img;
+}
+
+// args: model index, threads
+void BM_Detect(benchmark::State& state)
+{
+    cv::setNumThreads(int(state.range(1)));
+    cv::Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(modelPath(int(state.range(0))));
+    std::vector<cv::Vec4f> lines;
+    lsd->detect(image(), lines);
+    for (auto _ : state)
+        lsd->detect(image(), lines);
+    state.SetLabel(kModels[state.range(0)]);
+    state.counters["segments"] = double(lines.size());
+}
+
+void BM_Preprocess(benchmark::State& state)
+{
+    cv::setNumThreads(int(state.range(1)));
+    const int S = state.range(0) < 2 ? 320 : 512;
+    cv::Mat blob;
+    for (auto _ : state)
+        cv::mlsd::detail::makeInputBlob(image(), cv::Size(S, S), 4, blob);
+    state.SetLabel(std::to_string(S) + "x" + std::to_string(S));
+}
+
+// A loaded network with its input blob, for the benchmarks of the parts.
+struct Loaded
+{
+    explicit Loaded(int model)
+    {
+        net = cv::mlsd::detail::loadModel(modelPath(model), info);
+        cv::mlsd::detail::makeInputBlob(image(), info.inputSize, info.inputChannels, blob);
+    }
+    cv::Mat forward()
+    {
+        net.setInput(blob);
+        return net.forward(info.outputName);
+    }
+    cv::mlsd::detail::ModelInfo info;
+    cv::dnn::Net net;
+    cv::Mat blob;
+};
+
+void BM_Network(benchmark::State& state)
+{
+    cv::setNumThreads(int(state.range(1)));
+    Loaded m(int(state.range(0)));
+    m.forward();
+    for (auto _ : state)
+        benchmark::DoNotOptimize(m.forward());
+    state.SetLabel(kModels[state.range(0)]);
+}
+
+void BM_Decode(benchmark::State& state)
+{
+    cv::setNumThreads(int(state.range(1)));
+    Loaded m(int(state.range(0)));
+    const cv::Mat maps = m.forward().clone();
+    std::vector<cv::Vec4f> lines;
+    for (auto _ : state)
+        cv::mlsd::decodeSegments(maps, m.info.inputSize, image().size(), cv::mlsd::LineSegmentDetector::Params(), lines);
+    state.SetLabel(kModels[state.range(0)]);
+}
+
+void allModels(benchmark::internal::Benchmark* b)
+{
+    for (int m = 0; m < 4; m++)
+        for (int t : {1, 2})
+            b->Args({m, t});
+    b->ArgNames({"model", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
+} // namespace
+
+BENCHMARK(BM_Detect)->Apply(allModels);
+BENCHMARK(BM_Network)->Apply(allModels);
+BENCHMARK(BM_Preprocess)->Args({0, 1})->Args({0, 2})->Args({2, 1})->Args({2, 2})->ArgNames({"model", "threads"})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Decode)->Args({0, 1})->Args({2, 1})->ArgNames({"model", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK_MAIN();
