@@ -32,9 +32,10 @@ export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:detect_odr_violation=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions=$repo/modules/mlsd/fuzz/lsan.supp:print_suppressions=0
 echo "reliability: test suite under ASan + UBSan + LSan"
-# Left to the normal build: the dataset evaluations (slow here) and the RSS test (ASan's
+# Left to the normal build: the dataset evaluations (slow here), the install, training and doc
+# checks (nothing of ours to instrument there) and the RSS test (ASan's
 # quarantine holds freed memory, so RSS grows by design; LeakSanitizer checks leaks instead).
-ctest --test-dir "$build" --output-on-failure -j2 -E 'Mlsd_Eval|Mlsd_Memory'
+ctest --test-dir "$build" --output-on-failure -j2 -E 'Mlsd_Eval|Mlsd_Memory|Mlsd_Install|Mlsd_Training|Mlsd_Doc'
 
 corpus=$(mktemp -d); trap 'rm -rf "$corpus"' EXIT
 for t in model_loader decode; do

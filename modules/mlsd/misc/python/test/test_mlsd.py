@@ -1,0 +1,49 @@
+#!/usr/bin/env python3
+"""cv2.mlsd from the contrib build: detect lines on a shared image and match the C++ results
+(the parity reference the C++ tests hold the module to, with the same 1 px criterion).
+
+    PYTHONPATH=<build>/lib/python3 MLSD_MODELS_DIR=models python3 modules/mlsd/misc/python/test/test_mlsd.py
+"""
+import json
+import os
+import sys
+import unittest
+
+import cv2
+import numpy as np
+
+REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "..", "..", ".."))
+MODELS = os.environ.get("MLSD_MODELS_DIR") or os.path.join(REPO, "models")
+DATA = os.environ.get("MLSD_TEST_DATA_PATH") or os.path.join(REPO, "..", "shared", "testdata")
+
+
+def unmatched(a, b, tol=1.0):
+    n = 0
+    for s in a:
+        d1 = np.maximum(np.hypot(*(b[:, :2] - s[:2]).T), np.hypot(*(b[:, 2:] - s[2:]).T))
+        d2 = np.maximum(np.hypot(*(b[:, :2] - s[2:]).T), np.hypot(*(b[:, 2:] - s[:2]).T))
+        n += int(len(b) == 0 or np.minimum(d1, d2).min() > tol)
+    return n
+
+
+class MlsdTest(unittest.TestCase):
+    def test_detect_matches_the_cpp_reference(self):
+        params = cv2.mlsd.LineSegmentDetector_Params()
+        params.clipToImage = False
+        lsd = cv2.mlsd.createLineSegmentDetector(os.path.join(MODELS, "mlsd_320x320_tiny.onnx"), params)
+        self.assertEqual(lsd.getModelVariant(), "tiny")
+        img = cv2.imread(os.path.join(DATA, "images", "building.jpg"))
+        lines = lsd.detect(img)[0].reshape(-1, 4)
+        ref = json.load(open(os.path.join(DATA, "reference", "mlsd_official_reference.json")))
+        expected = np.array([e["line"] for e in ref["images"]["building.jpg"]["models"]["320x320_tiny"]], np.float32)
+        print("cv2.mlsd: %d segments, reference %d" % (len(lines), len(expected)))
+        self.assertLessEqual(unmatched(expected, lines), 1)
+        self.assertLessEqual(unmatched(lines, expected), 1)
+
+    def test_bad_model_raises_cv2_error(self):
+        with self.assertRaises(cv2.error):
+            cv2.mlsd.createLineSegmentDetector("/nonexistent.onnx")
+
+
+if __name__ == "__main__":
+    sys.exit(0 if unittest.main(exit=False).result.wasSuccessful() else 1)
