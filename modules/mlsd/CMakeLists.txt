@@ -1,15 +1,27 @@
 set(the_description "M-LSD: deep line segment detection through cv::dnn")
 
 if(COMMAND ocv_define_module)
-  # Built inside an OpenCV source tree (OPENCV_EXTRA_MODULES_PATH=<repo>/modules).
-  # The graph rewrite needs ONNX's protobuf classes; opencv_dnn is built against protobuf too.
+  # Built inside an OpenCV source tree (OPENCV_EXTRA_MODULES_PATH=<repo>/modules), as
+  # ocv_define_module() would, spelled out so that the tests get the ONNX classes too and only
+  # test/*.cpp (not the helper programs below test/) form opencv_test_mlsd. The graph rewrite
+  # needs ONNX's protobuf classes; configure OpenCV with BUILD_PROTOBUF=OFF so that opencv_dnn
+  # uses the same system protobuf (scripts/contrib_build.sh).
   find_package(Protobuf QUIET)
   find_package(ONNX QUIET)
   if(NOT TARGET onnx_proto)
     ocv_module_disable(mlsd)
   endif()
-  ocv_define_module(mlsd opencv_core opencv_imgproc opencv_dnn WRAP python)
+  ocv_add_module(mlsd opencv_core opencv_imgproc opencv_dnn OPTIONAL opencv_imgcodecs WRAP python)
+  ocv_glob_module_sources()
+  ocv_module_include_directories()
+  ocv_create_module()
   ocv_target_link_libraries(${the_module} PRIVATE onnx_proto)
+  file(GLOB mlsd_test_srcs "${CMAKE_CURRENT_LIST_DIR}/test/*.cpp")
+  file(GLOB mlsd_test_hdrs "${CMAKE_CURRENT_LIST_DIR}/test/*.hpp")
+  ocv_add_accuracy_tests(DEPENDS_ON opencv_imgcodecs FILES "Src" ${mlsd_test_srcs} FILES "Include" ${mlsd_test_hdrs})
+  if(TARGET opencv_test_${name})
+    ocv_target_link_libraries(opencv_test_${name} onnx_proto)
+  endif()
   return()
 endif()
 

@@ -1,7 +1,8 @@
 // This file is part of the mlsd module, an OpenCV contrib-style module.
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 
-// The stages behind cv::mlsd::LineSegmentDetector, one file each:
+// The stages behind cv::mlsd::LineSegmentDetector, one file each (exported for the module's own
+// tests, benchmarks and fuzz targets; not public API):
 //   model_loading.cpp       ONNX file -> normalised graph -> cv::dnn::Net
 //   graph_normalization.cpp the in-memory rewrites that OpenCV 4.6's importer needs
 //   preprocessing.cpp       image -> network input blob
@@ -35,24 +36,24 @@ struct ModelInfo
 //! Rewrites @p model in place into a graph OpenCV 4.6's ONNX importer maps layer by layer,
 //! with NCHW input [1,C,H,W] and the single output [1,16,H/2,W/2]. Throws cv::Exception
 //! (StsBadArg, naming @p what) when the graph is not one it knows how to treat.
-ModelInfo normalizeGraph(onnx::ModelProto& model, const std::string& what);
+CV_EXPORTS ModelInfo normalizeGraph(onnx::ModelProto& model, const std::string& what);
 
 //! Reads, parses, normalises and imports @p path into a ready cv::dnn::Net.
-dnn::Net loadModel(const std::string& path, ModelInfo& info);
+CV_EXPORTS dnn::Net loadModel(const std::string& path, ModelInfo& info);
 
 //! Same, from bytes already in memory; @p what names them in error messages.
-dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string& what, ModelInfo& info);
+CV_EXPORTS dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string& what, ModelInfo& info);
 
 //! Throws cv::Exception (StsOutOfRange) naming the first field of @p p out of its range.
-void checkDetectorParams(const LineSegmentDetector::Params& p);
+CV_EXPORTS void checkDetectorParams(const LineSegmentDetector::Params& p);
 
 //! The network input size for one image: Params::inputSize (or the model's), with the shorter
 //! side following the image's aspect ratio when Params::keepAspectRatio is set.
-Size networkInputSize(Size modelSize, const LineSegmentDetector::Params& p, Size imageSize);
+CV_EXPORTS Size networkInputSize(Size modelSize, const LineSegmentDetector::Params& p, Size imageSize);
 
 //! Image (CV_8UC1/3/4, any size) -> float blob [1, channels, inputSize.height, inputSize.width],
 //! RGB(+ones) in 0..255, resized with INTER_AREA like the official pipeline.
-void makeInputBlob(InputArray image, Size inputSize, int channels, Mat& blob);
+CV_EXPORTS void makeInputBlob(InputArray image, Size inputSize, int channels, Mat& blob);
 
 }}} // namespace cv::mlsd::detail
 

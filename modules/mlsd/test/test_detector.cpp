@@ -45,7 +45,10 @@ TEST(Mlsd_Detector, works_behind_cv_LineSegmentDetector)
         EXPECT_EQ(prec.at<float>(i), 0.f);
         EXPECT_GT(nfa.at<float>(i), 0.1f);
         EXPECT_LT(nfa.at<float>(i), 1.f);
-        if (i) EXPECT_LE(nfa.at<float>(i), nfa.at<float>(i - 1));  // best first
+        if (i)
+        {
+            EXPECT_LE(nfa.at<float>(i), nfa.at<float>(i - 1));  // best first
+        }
     }
     // drawSegments and compareSegments are imgproc's.
     Mat ours = img.clone(), theirs = img.clone();
@@ -178,6 +181,10 @@ TEST(Mlsd_Params, write_then_read_round_trips)
     p.lengthThreshold = 12.5f;
     p.topK = 77;
     p.clipToImage = false;
+    p.mergeDistance = 3.5f;
+    p.refineEndpoints = true;
+    p.inputSize = Size(640, 480);
+    p.keepAspectRatio = true;
     p.backend = cv::dnn::DNN_BACKEND_OPENCV;
     p.target = cv::dnn::DNN_TARGET_CPU;
     FileStorage out(".yml", FileStorage::WRITE | FileStorage::MEMORY);
@@ -192,6 +199,10 @@ TEST(Mlsd_Params, write_then_read_round_trips)
     EXPECT_EQ(q.lengthThreshold, 12.5f);
     EXPECT_EQ(q.topK, 77);
     EXPECT_FALSE(q.clipToImage);
+    EXPECT_EQ(q.mergeDistance, 3.5f);
+    EXPECT_TRUE(q.refineEndpoints);
+    EXPECT_EQ(q.inputSize, Size(640, 480));
+    EXPECT_TRUE(q.keepAspectRatio);
     // Absent fields keep their value.
     Params d;
     d.read(FileNode());

@@ -62,7 +62,7 @@ std::string tempFile(const std::string& suffix)
 
 } // namespace opencv_test
 
-#if defined(HAVE_OPENCV_TS)
+#if defined(__OPENCV_TESTS)
 CV_TEST_MAIN("")
 #else
 int main(int argc, char** argv)

@@ -7,8 +7,9 @@
 #include "opencv2/mlsd.hpp"
 #include <opencv2/imgcodecs.hpp>
 
-#if defined(HAVE_OPENCV_TS)
-// Inside an OpenCV source tree: OpenCV's own test framework (GoogleTest underneath).
+#if defined(__OPENCV_TESTS)
+// Inside an OpenCV source tree (ocv_add_accuracy_tests defines __OPENCV_TESTS): OpenCV's own
+// test framework, with the GoogleTest it bundles.
 #include "opencv2/ts.hpp"
 #else
 // Standalone: plain GoogleTest, with the namespace OpenCV's tests live in.

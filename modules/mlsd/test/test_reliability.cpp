@@ -295,7 +295,8 @@ TEST(Mlsd_Concurrency, eight_threads_with_own_detectors_match_sequential)
     std::vector<std::vector<Vec4f> > expected(images.size());
     for (size_t i = 0; i < images.size(); i++) seq->detect(images[i], expected[i]);
     int failures = 0;
-    EXPECT_EQ(mismatchesInEightThreads(images, expected, [](int) { return tinyDetector(); }, 3, failures), 0);
+    const int mismatches = mismatchesInEightThreads(images, expected, [](int) { return tinyDetector(); }, 3, failures);
+    EXPECT_EQ(mismatches, 0);
     EXPECT_EQ(failures, 0);
 }
 
@@ -306,7 +307,8 @@ TEST(Mlsd_Concurrency, one_detector_shared_by_eight_threads_is_serialised)
     std::vector<std::vector<Vec4f> > expected(images.size());
     for (size_t i = 0; i < images.size(); i++) shared->detect(images[i], expected[i]);
     int failures = 0;
-    EXPECT_EQ(mismatchesInEightThreads(images, expected, [&](int) { return shared; }, 1, failures), 0);
+    const int mismatches = mismatchesInEightThreads(images, expected, [&](int) { return shared; }, 1, failures);
+    EXPECT_EQ(mismatches, 0);
     EXPECT_EQ(failures, 0);
 }
 

@@ -155,11 +155,11 @@ public:
 
     /** @brief The current settings.
     @return a copy of the detector's Params. */
-    CV_WRAP virtual Params getParams() const = 0;
+    CV_WRAP virtual cv::mlsd::LineSegmentDetector::Params getParams() const = 0;
     /** @brief Replaces the settings; throws cv::Exception when a field is out of range (the old
     settings then stay).
     @param params the new settings. */
-    CV_WRAP virtual void setParams(const Params& params) = 0;
+    CV_WRAP virtual void setParams(const cv::mlsd::LineSegmentDetector::Params& params) = 0;
 
     /** @brief The model's input size, read from the model graph (Params::inputSize may override it).
     @return S x S: 320x320 or 512x512 for the released models. */
@@ -178,8 +178,8 @@ public:
 @throws cv::Exception when the file is missing or unreadable, is not ONNX, is not an M-LSD graph,
         or cv::dnn cannot run it; the message says which.
 */
-CV_EXPORTS_W Ptr<LineSegmentDetector> createLineSegmentDetector(
-    const String& model, const LineSegmentDetector::Params& params = LineSegmentDetector::Params());
+CV_EXPORTS_W Ptr<cv::mlsd::LineSegmentDetector> createLineSegmentDetector(
+    const String& model, const cv::mlsd::LineSegmentDetector::Params& params = cv::mlsd::LineSegmentDetector::Params());
 
 /** @brief Turns M-LSD output maps into segments, as the official pipeline's decode does.
 
@@ -197,7 +197,7 @@ to @p imageSize.
 @param scores `1xN CV_32F` centre scores, or noArray().
 */
 CV_EXPORTS_W void decodeSegments(InputArray maps, Size inputSize, Size imageSize,
-                                 const LineSegmentDetector::Params& params,
+                                 const cv::mlsd::LineSegmentDetector::Params& params,
                                  OutputArray lines, OutputArray scores = noArray());
 
 //! @}

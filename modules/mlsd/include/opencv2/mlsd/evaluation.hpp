@@ -25,11 +25,11 @@ positive. Over the whole set, predictions are ranked by score (ties keep the ord
 in), precision/recall are accumulated (recall over the total number of ground-truth segments) and
 AP is the area under the VOC-style precision envelope (precision made monotone from the right).
 */
-class CV_EXPORTS_W StructuralAP
+class CV_EXPORTS StructuralAP
 {
 public:
     /** @param thresholds squared-distance thresholds in the 128 x 128 frame (sAP^5, ^10, ^15 by default). */
-    CV_WRAP explicit StructuralAP(const std::vector<float>& thresholds = std::vector<float>{5.f, 10.f, 15.f});
+    explicit StructuralAP(const std::vector<float>& thresholds = std::vector<float>{5.f, 10.f, 15.f});
 
     /** @brief Adds one image.
     @param predictions segments `(x1, y1, x2, y2)` in image pixels, in the order they are to be
@@ -38,16 +38,16 @@ public:
     @param groundTruth ground-truth segments in image pixels.
     @param imageSize the image's size (sets the rescaling to 128 x 128).
     */
-    CV_WRAP void add(const std::vector<Vec4f>& predictions, const std::vector<float>& scores,
+    void add(const std::vector<Vec4f>& predictions, const std::vector<float>& scores,
                      const std::vector<Vec4f>& groundTruth, Size imageSize);
 
     /** @brief The structural AP over all images added.
     @return AP for each threshold, in [0, 1] (0 when there is no ground truth). */
-    CV_WRAP std::vector<double> compute() const;
+    std::vector<double> compute() const;
 
     /** @brief How many images were added.
     @return the number of add() calls. */
-    CV_WRAP int imageCount() const { return images; }
+    int imageCount() const { return images; }
 
 private:
     std::vector<float> thresholds;
@@ -67,24 +67,24 @@ lies within the tolerance, and a ground-truth pixel as recalled when a predicted
 several predicted pixels may share one ground-truth pixel, and the figure is a little higher than
 F^H would be). Tolerance: 1% of the image diagonal.
 */
-class CV_EXPORTS_W PixelFScore
+class CV_EXPORTS PixelFScore
 {
 public:
     /** @param scoreThresholds the thresholds swept (predictions with score >= t are drawn). */
-    CV_WRAP explicit PixelFScore(const std::vector<float>& scoreThresholds = defaultThresholds());
+    explicit PixelFScore(const std::vector<float>& scoreThresholds = defaultThresholds());
 
     /** @brief Adds one image.
     @param predictions predicted segments in image pixels.
     @param scores one score per prediction, in [0, 1].
     @param groundTruth ground-truth segments in image pixels.
     @param imageSize the image's size (the raster size). */
-    CV_WRAP void add(const std::vector<Vec4f>& predictions, const std::vector<float>& scores,
+    void add(const std::vector<Vec4f>& predictions, const std::vector<float>& scores,
                      const std::vector<Vec4f>& groundTruth, Size imageSize);
 
     /** @brief The best F-score over the thresholds.
     @param bestThreshold if not null, receives the threshold that gave it.
     @return the F-score in [0, 1]. */
-    CV_WRAP double compute(CV_OUT float* bestThreshold = nullptr) const;
+    double compute(float* bestThreshold = nullptr) const;
 
     /** @brief The default thresholds swept.
     @return 0, 0.01, 0.02, 0.05, 0.10, ..., 0.95 (scores are expected in [0, 1]). */

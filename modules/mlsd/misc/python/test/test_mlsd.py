@@ -28,7 +28,8 @@ def unmatched(a, b, tol=1.0):
 
 class MlsdTest(unittest.TestCase):
     def test_detect_matches_the_cpp_reference(self):
-        params = cv2.mlsd.LineSegmentDetector_Params()
+        # Nested structs are exposed as cv2.<namespace>_<Class>_<Struct> by the 4.6 generator.
+        params = cv2.mlsd_LineSegmentDetector_Params()
         params.clipToImage = False
         lsd = cv2.mlsd.createLineSegmentDetector(os.path.join(MODELS, "mlsd_320x320_tiny.onnx"), params)
         self.assertEqual(lsd.getModelVariant(), "tiny")
