@@ -29,7 +29,6 @@
 namespace {
 
 using sample::die;
-using sample::parseNumber;
 
 const char* kUsage =
     "usage: compare_lsd --models M1.onnx[,M2.onnx...] --input IMG_OR_DIR --output DIR [--runs N] [--panel-height H] [--ext png|jpg]\n"
@@ -125,19 +124,16 @@ int main(int argc, char** argv)
     std::string models, input, output;
     int runs = 3;
     std::string ext = "png";
-    for (int i = 1; i < argc; i++)
+    sample::Args args(argc, argv);
+    while (args.next())
     {
-        const std::string a = argv[i];
-        auto value = [&]() -> std::string {
-            if (i + 1 >= argc) die("missing value for " + a, 2);
-            return argv[++i];
-        };
-        if (a == "--models") models = value();
-        else if (a == "--input") input = value();
-        else if (a == "--output") output = value();
-        else if (a == "--runs") runs = int(parseNumber(a, value()));
-        else if (a == "--panel-height") kPanelHeight = int(parseNumber(a, value()));
-        else if (a == "--ext") ext = value();
+        const std::string& a = args.flag();
+        if (a == "--models") models = args.value();
+        else if (a == "--input") input = args.value();
+        else if (a == "--output") output = args.value();
+        else if (a == "--runs") runs = int(args.number());
+        else if (a == "--panel-height") kPanelHeight = int(args.number());
+        else if (a == "--ext") ext = args.value();
         else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
         else die("unknown argument '" + a + "' (see --help)", 2);
     }

@@ -24,7 +24,6 @@ namespace {
 
 using sample::die;
 using sample::jsonString;
-using sample::parseNumber;
 
 const char* kDefaultImage = "/usr/share/doc/opencv-doc/examples/data/building.jpg";
 
@@ -54,25 +53,22 @@ int main(int argc, char** argv)
     std::string model, input = kDefaultImage, output, json;
     cv::mlsd::LineSegmentDetector::Params params;
     int repeat = 0, threads = -1;
-    for (int i = 1; i < argc; i++)
+    sample::Args args(argc, argv);
+    while (args.next())
     {
-        const std::string a = argv[i];
-        auto value = [&]() -> std::string {
-            if (i + 1 >= argc) die("missing value for " + a, 2);
-            return argv[++i];
-        };
-        if (a == "--model") model = value();
-        else if (a == "--input") input = value();
-        else if (a == "--output") output = value();
-        else if (a == "--json") json = value();
-        else if (a == "--score") params.scoreThreshold = float(parseNumber(a, value()));
-        else if (a == "--length") params.lengthThreshold = float(2.0 * parseNumber(a, value()));
-        else if (a == "--topk") params.topK = int(parseNumber(a, value()));
+        const std::string& a = args.flag();
+        if (a == "--model") model = args.value();
+        else if (a == "--input") input = args.value();
+        else if (a == "--output") output = args.value();
+        else if (a == "--json") json = args.value();
+        else if (a == "--score") params.scoreThreshold = float(args.number());
+        else if (a == "--length") params.lengthThreshold = float(2.0 * args.number());
+        else if (a == "--topk") params.topK = int(args.number());
         else if (a == "--no-clip") params.clipToImage = false;
-        else if (a == "--size") { const int v = int(parseNumber(a, value())); params.inputSize = cv::Size(v, v); }
+        else if (a == "--size") { const int v = int(args.number()); params.inputSize = cv::Size(v, v); }
         else if (a == "--aspect") params.keepAspectRatio = true;
-        else if (a == "--repeat") repeat = int(parseNumber(a, value()));
-        else if (a == "--threads") threads = int(parseNumber(a, value()));
+        else if (a == "--repeat") repeat = int(args.number());
+        else if (a == "--threads") threads = int(args.number());
         else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
         else die("unknown argument '" + a + "' (see --help)", 2);
     }

@@ -35,7 +35,6 @@ namespace {
 
 using sample::die;
 using sample::jsonString;
-using sample::parseNumber;
 
 const char* kUsage =
     "usage: mlsd_eval --gt valid.json --images DIR\n"
@@ -116,28 +115,25 @@ int main(int argc, char** argv)
     bool clip = false, refine = false, aspect = false;
     int size = 0;
     double merge = 0;
-    for (int i = 1; i < argc; i++)
+    sample::Args args(argc, argv);
+    while (args.next())
     {
-        const std::string a = argv[i];
-        auto value = [&]() -> std::string {
-            if (i + 1 >= argc) die("missing value for " + a, 2);
-            return argv[++i];
-        };
-        if (a == "--gt") gtPath = value();
-        else if (a == "--images") imagesDir = value();
-        else if (a == "--model") model = value();
-        else if (a == "--preset") preset = value();
-        else if (a == "--topk") topk = parseNumber(a, value());
-        else if (a == "--score") score = parseNumber(a, value());
-        else if (a == "--length") length = parseNumber(a, value());
+        const std::string& a = args.flag();
+        if (a == "--gt") gtPath = args.value();
+        else if (a == "--images") imagesDir = args.value();
+        else if (a == "--model") model = args.value();
+        else if (a == "--preset") preset = args.value();
+        else if (a == "--topk") topk = args.number();
+        else if (a == "--score") score = args.number();
+        else if (a == "--length") length = args.number();
         else if (a == "--clip") clip = true;
-        else if (a == "--merge") merge = parseNumber(a, value());
+        else if (a == "--merge") merge = args.number();
         else if (a == "--refine") refine = true;
         else if (a == "--aspect") aspect = true;
-        else if (a == "--size") size = int(parseNumber(a, value()));
-        else if (a == "--predictions") predictionsIn = value();
-        else if (a == "--predictions-out") predictionsOut = value();
-        else if (a == "--method") method = value();
+        else if (a == "--size") size = int(args.number());
+        else if (a == "--predictions") predictionsIn = args.value();
+        else if (a == "--predictions-out") predictionsOut = args.value();
+        else if (a == "--method") method = args.value();
         else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
         else die("unknown argument '" + a + "' (see --help)", 2);
     }

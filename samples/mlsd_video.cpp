@@ -22,7 +22,6 @@
 namespace {
 
 using sample::die;
-using sample::parseNumber;
 
 const char* kUsage =
     "usage: mlsd_video --model M.onnx --input VIDEO_OR_PATTERN --output VIDEO_OR_PATTERN [--max-frames N] [--fps F]\n"
@@ -41,18 +40,15 @@ int main(int argc, char** argv)
     std::string model, input, output;
     long maxFrames = -1;
     double fps = 0;
-    for (int i = 1; i < argc; i++)
+    sample::Args args(argc, argv);
+    while (args.next())
     {
-        const std::string a = argv[i];
-        auto value = [&]() -> std::string {
-            if (i + 1 >= argc) die("missing value for " + a, 2);
-            return argv[++i];
-        };
-        if (a == "--model") model = value();
-        else if (a == "--input") input = value();
-        else if (a == "--output") output = value();
-        else if (a == "--max-frames") maxFrames = long(parseNumber(a, value()));
-        else if (a == "--fps") fps = parseNumber(a, value());
+        const std::string& a = args.flag();
+        if (a == "--model") model = args.value();
+        else if (a == "--input") input = args.value();
+        else if (a == "--output") output = args.value();
+        else if (a == "--max-frames") maxFrames = long(args.number());
+        else if (a == "--fps") fps = args.number();
         else if (a == "-h" || a == "--help") { std::printf("%s", kUsage); return 0; }
         else die("unknown argument '" + a + "' (see --help)", 2);
     }

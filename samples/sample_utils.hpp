@@ -37,6 +37,33 @@ inline double parseNumber(const std::string& flag, const std::string& v)
     return d;
 }
 
+//! Walks argv: `while (args.next()) { if (args.flag() == "--x") x = args.value(); ... }`, with the
+//! usage errors (a flag without its value, a value that is not a number) reported in one line.
+class Args
+{
+public:
+    Args(int argc, char** argv) : argc_(argc), argv_(argv) {}
+    bool next()
+    {
+        if (++i_ >= argc_) return false;
+        flag_ = argv_[i_];
+        return true;
+    }
+    const std::string& flag() const { return flag_; }
+    std::string value()
+    {
+        if (i_ + 1 >= argc_) die("missing value for " + flag_, 2);
+        return argv_[++i_];
+    }
+    double number() { return parseNumber(flag_, value()); }
+
+private:
+    int argc_;
+    char** argv_;
+    int i_ = 0;
+    std::string flag_;
+};
+
 inline std::string jsonString(const std::string& s)
 {
     std::string r = "\"";
