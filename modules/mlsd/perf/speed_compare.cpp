@@ -128,7 +128,7 @@ int main(int argc, char** argv)
     }
     if (threads < 1 || runs < 1) { std::fprintf(stderr, "mlsd_speed: --threads and --runs must be >= 1\n"); return 2; }
     cv::setNumThreads(threads);
-    const cv::Mat img = cv::imread(imagePath, cv::IMREAD_COLOR), gray;
+    const cv::Mat img = cv::imread(imagePath, cv::IMREAD_COLOR);
     if (img.empty()) { std::fprintf(stderr, "mlsd_speed: cannot read %s\n", imagePath.c_str()); return 1; }
     cv::Mat g;
     cv::cvtColor(img, g, cv::COLOR_BGR2GRAY);
@@ -158,7 +158,6 @@ int main(int argc, char** argv)
             std::printf("model %s %.3f %.3f %.3f %.3f %.3f %zu\n", key, detectMs, preMs, netMs, decMs, gflop, lines.size());
 
             // Costliest layers of the last forward pass.
-            std::vector<double> layerMs;
             net.setInput(blob);
             net.forward(info.outputName);
             const double tick = 1000.0 / cv::getTickFrequency();

@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <unistd.h>
 
 #ifndef MLSD_TEST_DATA_DEFAULT
@@ -50,6 +51,12 @@ std::string findModel(const std::string& name)
 std::vector<std::string> modelKeys()
 {
     return {"320x320_tiny", "320x320_large", "512x512_tiny", "512x512_large"};
+}
+
+std::string readBytes(const std::string& path)
+{
+    std::ifstream f(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
 }
 
 std::string tempFile(const std::string& suffix)

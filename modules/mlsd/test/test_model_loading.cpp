@@ -14,12 +14,6 @@
 
 namespace opencv_test { namespace {
 
-std::string readBytes(const std::string& path)
-{
-    std::ifstream f(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-}
-
 std::string writeTemp(const std::string& bytes, const std::string& suffix)
 {
     const std::string path = tempFile(suffix);

@@ -36,6 +36,9 @@ std::string findModel(const std::string& name);
 //! The four released models, as the reference file names them ("320x320_tiny", ...).
 std::vector<std::string> modelKeys();
 
+//! The whole file at @p path as bytes ("" when it cannot be read).
+std::string readBytes(const std::string& path);
+
 //! A fresh temporary file path (removed by the caller or left in the temp folder).
 std::string tempFile(const std::string& suffix);
 

@@ -36,12 +36,6 @@ void expectValidLines(const std::vector<Vec4f>& lines, Size size, const std::str
         }
 }
 
-std::string readBytes(const std::string& path)
-{
-    std::ifstream f(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-}
-
 // Loads @p bytes as a model file: true when it loaded, false on a cv::Exception from mlsd
 // (any other exception, or a crash, fails the test).
 bool loadsOrExplains(const std::string& bytes, std::string* message = nullptr)
