@@ -1,5 +1,18 @@
 set(the_description "M-LSD: deep line segment detection through cv::dnn")
 
+# The custom 3x3 convolution kernel (src/conv_layer.cpp) is built once per instruction set,
+# each file with its own flags, and picked at run time; a compiler without the flags builds the
+# files empty and the stock cv::dnn convolution runs.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag("-mavx512f -mfma" MLSD_HAVE_AVX512_FLAGS)
+check_cxx_compiler_flag("-mavx2 -mfma" MLSD_HAVE_AVX2_FLAGS)
+if(MLSD_HAVE_AVX512_FLAGS)
+  set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/src/conv_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
+endif()
+if(MLSD_HAVE_AVX2_FLAGS)
+  set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/src/conv_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+endif()
+
 if(COMMAND ocv_define_module)
   # Built inside an OpenCV source tree (OPENCV_EXTRA_MODULES_PATH=<repo>/modules), as
   # ocv_define_module() would, spelled out so that the tests get the ONNX classes too and only

@@ -167,6 +167,7 @@ public:
         foldConstantSplitConcat();
         clipInputsToAttributes();
         padDropDefaultValue();
+        padIntoConvolution();
         resizeSizesToScales();
         prune();
         g.clear_value_info();
@@ -510,6 +511,55 @@ private:
             }
             n.mutable_input()->DeleteSubrange(2, n.input_size() - 2);
         }
+    }
+
+    // tf2onnx writes TensorFlow's SAME padding of the stride-2 convolutions as a Pad node (one
+    // row and column, bottom and right) before a Conv; as an explicit layer it copies the whole
+    // tensor (~9% of the tiny model's time). cv::dnn's convolution pads asymmetrically itself.
+    void padIntoConvolution()
+    {
+        std::vector<std::string> merged;
+        for (auto& n : *g.mutable_node())
+        {
+            if (n.op_type() != "Pad" || n.input_size() != 2 || !isConst(n.input(1)))
+                continue;
+            const onnx::AttributeProto* mode = findAttr(n, "mode");
+            if (mode && mode->s() != "constant")
+                continue;
+            std::vector<double> pads = tensorValues(*consts[n.input(1)], what);
+            // NCHW: [n, c, h, w] begins then ends; only spatial, non-negative padding merges.
+            if (pads.size() != 8 || pads[0] || pads[1] || pads[4] || pads[5] ||
+                *std::min_element(pads.begin(), pads.end()) < 0 || *std::max_element(pads.begin(), pads.end()) > 64)
+                continue;
+            std::vector<onnx::NodeProto*> users = consumers(n.output(0));
+            bool isOutput = false;
+            for (const auto& o : g.output()) isOutput = isOutput || o.name() == n.output(0);
+            if (users.size() != 1 || isOutput || users[0]->op_type() != "Conv" || users[0]->input(0) != n.output(0))
+                continue;
+            onnx::NodeProto& conv = *users[0];
+            const onnx::AttributeProto* autoPad = findAttr(conv, "auto_pad");
+            if (autoPad && autoPad->s() != "NOTSET")
+                continue;
+            std::vector<int64_t> cp = intsAttr(conv, "pads", {0, 0, 0, 0});
+            if (cp.size() != 4)
+                continue;
+            cp[0] += int64_t(pads[2]); cp[1] += int64_t(pads[3]); cp[2] += int64_t(pads[6]); cp[3] += int64_t(pads[7]);
+            onnx::AttributeProto* a = nullptr;
+            for (auto& x : *conv.mutable_attribute())
+                if (x.name() == "pads") a = &x;
+            if (!a)
+            {
+                a = conv.add_attribute();
+                a->set_name("pads");
+                a->set_type(onnx::AttributeProto::INTS);
+            }
+            a->clear_ints();
+            for (int64_t v : cp) a->add_ints(v);
+            conv.set_input(0, n.input(0));
+            merged.push_back(n.output(0));
+        }
+        if (!merged.empty())
+            prune();
     }
 
     void clipInputsToAttributes()

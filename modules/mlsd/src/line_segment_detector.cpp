@@ -11,7 +11,7 @@ namespace mlsd {
 LineSegmentDetector::Params::Params()
     : scoreThreshold(0.10f), lengthThreshold(40.f), topK(200), clipToImage(true),
       mergeDistance(0.f), refineEndpoints(false), inputSize(), keepAspectRatio(false),
-      backend(dnn::DNN_BACKEND_OPENCV), target(dnn::DNN_TARGET_CPU)
+      backend(dnn::DNN_BACKEND_OPENCV), target(dnn::DNN_TARGET_CPU), fastConvolution(true)
 {
 }
 
@@ -39,6 +39,7 @@ void LineSegmentDetector::Params::read(const FileNode& fn)
     if (!fn["keepAspectRatio"].empty()) { int v = 0; fn["keepAspectRatio"] >> v; keepAspectRatio = v != 0; }
     if (!fn["backend"].empty()) fn["backend"] >> backend;
     if (!fn["target"].empty()) fn["target"] >> target;
+    if (!fn["fastConvolution"].empty()) { int v = 0; fn["fastConvolution"] >> v; fastConvolution = v != 0; }
 }
 
 void LineSegmentDetector::Params::write(FileStorage& fs) const
@@ -53,6 +54,7 @@ void LineSegmentDetector::Params::write(FileStorage& fs) const
     fs << "keepAspectRatio" << int(keepAspectRatio);
     fs << "backend" << backend;
     fs << "target" << target;
+    fs << "fastConvolution" << int(fastConvolution);
 }
 
 namespace {
@@ -63,7 +65,9 @@ public:
     LineSegmentDetectorImpl(const String& model, const Params& p)
     {
         detail::checkDetectorParams(p);
-        net = detail::loadModel(model, info);
+        // Kept: a change of backend, target or fastConvolution re-imports the graph.
+        modelBytes = detail::readModelFile(model);
+        modelWhat = "model '" + model + "'";
         applyParams(p);
         // drawSegments/compareSegments are imgproc's own, so that they behave identically.
         classical = cv::createLineSegmentDetector();
@@ -117,6 +121,13 @@ public:
 private:
     void applyParams(const Params& p)
     {
+        const bool route = detail::useCustomConvolution(p);
+        if (!configured || route != routed)
+        {
+            net = detail::loadModelFromBuffer(modelBytes, modelWhat, info, route);
+            routed = route;
+            configured = false;
+        }
         if (p.backend != params.backend || !configured)
             net.setPreferableBackend(p.backend);
         if (p.target != params.target || !configured)
@@ -142,6 +153,9 @@ private:
     detail::ModelInfo info;
     Params params;
     bool configured = false;
+    bool routed = false;
+    std::vector<uchar> modelBytes;
+    std::string modelWhat;
     Mat blob;
     Ptr<cv::LineSegmentDetector> classical;
 };

@@ -38,11 +38,29 @@ struct ModelInfo
 //! (StsBadArg, naming @p what) when the graph is not one it knows how to treat.
 CV_EXPORTS ModelInfo normalizeGraph(onnx::ModelProto& model, const std::string& what);
 
-//! Reads, parses, normalises and imports @p path into a ready cv::dnn::Net.
-CV_EXPORTS dnn::Net loadModel(const std::string& path, ModelInfo& info);
+//! Reads, parses, normalises and imports @p path into a ready cv::dnn::Net; with
+//! @p customConvolution, the dense stride-1 3x3 and 1x1 convolutions go to the module's layer (conv_layer.cpp)
+//! when the CPU allows it.
+CV_EXPORTS dnn::Net loadModel(const std::string& path, ModelInfo& info, bool customConvolution = false);
 
 //! Same, from bytes already in memory; @p what names them in error messages.
-CV_EXPORTS dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string& what, ModelInfo& info);
+CV_EXPORTS dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string& what, ModelInfo& info,
+                                        bool customConvolution = false);
+
+//! The bytes of a model file, with the loader's checks (exists, not empty, plausible size).
+CV_EXPORTS std::vector<uchar> readModelFile(const std::string& path);
+
+//! conv_layer.cpp: renames the graph's dense stride-1 3x3 and 1x1 Conv nodes (and a following
+//! Relu / Clip(0, 6)) to the module's MlsdConv layer, registering it; returns how many. Does
+//! nothing (0) on a CPU without AVX2+FMA or AVX-512.
+CV_EXPORTS int routeConvolutions(onnx::ModelProto& model);
+
+//! Whether the custom convolution kernel runs on this CPU, and its name ("AVX-512", "AVX2", "none").
+CV_EXPORTS bool customConvolutionAvailable();
+CV_EXPORTS const char* customConvolutionKernel();
+
+//! Params::fastConvolution, with the OpenCV backend on the CPU target and a CPU that has the kernel.
+CV_EXPORTS bool useCustomConvolution(const LineSegmentDetector::Params& p);
 
 //! Throws cv::Exception (StsOutOfRange) naming the first field of @p p out of its range.
 CV_EXPORTS void checkDetectorParams(const LineSegmentDetector::Params& p);

@@ -14,13 +14,11 @@ namespace cv {
 namespace mlsd {
 namespace detail {
 
-namespace {
-
 // The released models are 2.5 and 6.2 MB; anything far larger is not an M-LSD network and is
 // refused before it is read into memory.
 const size_t kMaxModelBytes = size_t(256) << 20;
 
-std::vector<uchar> readFile(const std::string& path)
+std::vector<uchar> readModelFile(const std::string& path)
 {
     std::ifstream f(path, std::ios::binary | std::ios::ate);
     if (!f.is_open())
@@ -40,9 +38,8 @@ std::vector<uchar> readFile(const std::string& path)
     return bytes;
 }
 
-} // namespace
-
-dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string& what, ModelInfo& info)
+dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string& what, ModelInfo& info,
+                             bool customConvolution)
 {
     CV_TRACE_FUNCTION();
     if (bytes.empty())
@@ -58,6 +55,8 @@ dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string&
         CV_Error(Error::StsBadArg, "mlsd: " + what + " is not an ONNX model (it does not parse as onnx.ModelProto)");
 
     info = normalizeGraph(model, what);
+    if (customConvolution)
+        routeConvolutions(model);
 
     std::string normalised;
     if (!model.SerializeToString(&normalised))
@@ -105,12 +104,12 @@ dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string&
     return net;
 }
 
-dnn::Net loadModel(const std::string& path, ModelInfo& info)
+dnn::Net loadModel(const std::string& path, ModelInfo& info, bool customConvolution)
 {
     CV_TRACE_FUNCTION();
     if (path.empty())
         CV_Error(Error::StsBadArg, "mlsd: the model path is empty");
-    return loadModelFromBuffer(readFile(path), "model '" + path + "'", info);
+    return loadModelFromBuffer(readModelFile(path), "model '" + path + "'", info, customConvolution);
 }
 
 }}} // namespace cv::mlsd::detail

@@ -99,6 +99,14 @@ public:
             cv::dnn::DNN_TARGET_CPU). */
         CV_PROP_RW int target;
 
+        /** Run the network's dense 3x3 convolutions (~80% of its operations) through this
+            module's own kernel, a cv::dnn custom layer built for AVX-512 and AVX2 and picked at
+            run time, instead of cv::dnn's convolution (default true). It is used only with the
+            OpenCV backend on the CPU target and on a CPU with AVX2+FMA or AVX-512; elsewhere the
+            stock layers run whatever this says. The results agree to float rounding (see
+            doc/performance.md). */
+        CV_PROP_RW bool fastConvolution;
+
         /** @brief The evaluation preset: top-K 1000, score > 0, no length threshold, no clipping.
             With these settings the official weights reproduce the paper's sAP figures; the
             display defaults drop the low-score segments that recall needs.

@@ -1,0 +1,26 @@
+// This file is part of the mlsd module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+
+// The convolution kernels built for AVX2 and FMA (CMake gives this file -mavx2 -mfma); used
+// only where cv::checkHardwareSupport(CV_CPU_AVX2 and CV_CPU_FMA3) says the CPU has it.
+
+#include "conv_problem.hpp"
+
+#if defined(__AVX2__) && defined(__FMA__)
+#include "conv_kernel.hpp"
+#endif
+
+namespace cv {
+namespace mlsd {
+namespace detail {
+namespace fastconv {
+
+#if defined(__AVX2__) && defined(__FMA__)
+static void run3(const Problem& p, int b, int e) { runTiles<8, 4, 3, 9>(p, b, e); }
+static void run1(const Problem& p, int b, int e) { runTiles<8, 4, 3, 1>(p, b, e); }
+Kernel kernelAvx2() { return Kernel{"AVX2", 4, 8 * 3, run3, run1}; }
+#else
+Kernel kernelAvx2() { return Kernel{"AVX2", 4, 8 * 3, nullptr, nullptr}; }
+#endif
+
+}}}} // namespace cv::mlsd::detail::fastconv

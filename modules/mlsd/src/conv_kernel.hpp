@@ -1,0 +1,98 @@
+// This file is part of the mlsd module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+
+// The register-blocked convolution kernel behind conv_layer.cpp (3x3, plain or dilated, and 1x1,
+// stride 1), as a template of the vector width. It is compiled once per instruction set (conv_avx2.cpp, conv_avx512.cpp,
+// each with its own -m flags) and picked at run time, so it uses GCC/Clang vector extensions on
+// plain pointers and includes no OpenCV header: inline OpenCV code built with AVX-512 flags could
+// otherwise be linked into code that runs on CPUs without them.
+//
+// The trick that keeps the kernel simple: each input plane is zero-padded by the dilation d on
+// every side into rows of Wp = W + 2d, and the output is computed on the same flattened grid, at
+// positions q = y * Wp + x for all q < H * Wp. Tap (ky, kx) of position q then reads the padded
+// plane at q + ky * d * Wp + kx * d: one constant offset per tap, so a tile of consecutive
+// positions is a few unaligned vector loads, whatever the row boundaries. The 2d columns of
+// positions with x >= W are computed and thrown away (2% of the work at W = 256, 17% at 20).
+// A 1x1 convolution (TAPS = 1) needs no padding: it reads and writes the planes as they are.
+
+#ifndef OPENCV_MLSD_CONV_KERNEL_HPP
+#define OPENCV_MLSD_CONV_KERNEL_HPP
+
+#include "conv_problem.hpp"
+
+#include <cstring>
+
+namespace cv {
+namespace mlsd {
+namespace detail {
+namespace fastconv {
+
+// VEC floats per vector, MR output channels x NR vectors of positions per tile: MR * NR
+// accumulators stay in registers (24 of AVX-512's 32, 12 of AVX2's 16). Input channels go in
+// chunks of p.cinBlock, partial sums kept in the output: one chunk's weights for one channel block
+// (cinBlock * 9 * MR floats, 9 KiB at 32 x 8) and its input rows then stay in L1 while the tile's
+// channel blocks run, instead of all weights (590 KiB for 128 -> 128) streaming through L2 per tile.
+template <int VEC, int MR, int NR, int TAPS>
+void runTiles(const Problem& p, int tileBegin, int tileEnd)
+{
+    typedef float vf __attribute__((vector_size(VEC * sizeof(float))));
+    const int tile = VEC * NR;
+    const int blocks = (p.cout + MR - 1) / MR;
+    const vf zero = {};
+    const vf six = 6.0f - zero;
+    for (int t = tileBegin; t < tileEnd; t++)
+    {
+        const size_t q = size_t(t) * tile;
+        for (int c0 = 0; c0 < p.cin; c0 += p.cinBlock)
+        {
+            const int c1 = c0 + p.cinBlock < p.cin ? c0 + p.cinBlock : p.cin;
+            const bool first = c0 == 0, last = c1 == p.cin;
+            for (int b = 0; b < blocks; b++)
+            {
+                float* out = p.output + size_t(b) * MR * p.outStride + q;
+                vf acc[MR][NR];
+                for (int m = 0; m < MR; m++)
+                    for (int n = 0; n < NR; n++)
+                    {
+                        if (first)
+                            acc[m][n] = p.bias[b * MR + m] - zero;
+                        else
+                            std::memcpy(&acc[m][n], out + m * p.outStride + n * VEC, sizeof(vf));
+                    }
+                const float* w = p.weights + (size_t(b) * p.cin + c0) * TAPS * MR;
+                const float* in = p.input + size_t(c0) * p.planeStride + q;
+                for (int c = c0; c < c1; c++, in += p.planeStride, w += TAPS * MR)
+                {
+                    for (int k = 0; k < TAPS; k++)
+                    {
+                        const float* x = in + p.offsets[k];
+                        vf xv[NR];
+                        for (int n = 0; n < NR; n++)
+                            std::memcpy(&xv[n], x + n * VEC, sizeof(vf));  // unaligned load
+                        const float* wk = w + k * MR;
+                        for (int m = 0; m < MR; m++)
+                        {
+                            const vf wv = wk[m] - zero;  // broadcast; "x - 0" folds to x, "0 + x" does not (x = -0)
+                            for (int n = 0; n < NR; n++)
+                                acc[m][n] += xv[n] * wv;
+                        }
+                    }
+                }
+                for (int m = 0; m < MR && b * MR + m < p.cout; m++)
+                    for (int n = 0; n < NR; n++)
+                    {
+                        vf v = acc[m][n];
+                        if (last && p.activation != ACT_NONE)
+                            v = v > zero ? v : zero;
+                        if (last && p.activation == ACT_RELU6)
+                            v = v < six ? v : six;
+                        std::memcpy(out + m * p.outStride + n * VEC, &v, sizeof(vf));
+                    }
+            }
+        }
+    }
+}
+
+}}}} // namespace cv::mlsd::detail::fastconv
+
+#endif

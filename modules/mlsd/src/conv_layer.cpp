@@ -1,0 +1,365 @@
+// This file is part of the mlsd module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+
+// A cv::dnn custom layer for the network's dense stride-1 convolutions, 3x3 (plain and dilated)
+// and 1x1, with their ReLU / ReLU6 fused. The 3x3 ones are ~80% of M-LSD's operations; OpenCV 4.6's
+// convolution runs them at ~95 GFLOP/s on a 2-core AVX-512 machine where the FMA peak is ~400:
+// Debian's build of 4.6 dispatches its convolution kernel up to AVX2 only. The kernel here
+// (conv_kernel.hpp) is built for AVX-512 and for AVX2 and picked at run time (412 GFLOP/s on the
+// large model's 128 -> 128 3x3 at 256 x 256 there); on a CPU with neither, or a non-CPU target,
+// the graph keeps its Conv nodes.
+//
+// The graph side: routeConvolutions() renames qualifying Conv nodes to MlsdConv (OpenCV's
+// importer hands unknown ops to the layer registered under their name, constant inputs as
+// blobs), and folds a following Relu or Clip(0, 6) into the node.
+
+#include "precomp.hpp"
+#include "conv_problem.hpp"
+
+#include <opencv2/dnn/layer.details.hpp>
+#include <opencv2/dnn/shape_utils.hpp>
+#include <onnx/onnx_pb.h>
+
+#include <mutex>
+#include <unordered_map>
+
+namespace cv {
+namespace mlsd {
+namespace detail {
+
+namespace {
+
+const char* const kLayerType = "MlsdConv";
+
+fastconv::Kernel bestKernel()
+{
+    static const fastconv::Kernel k = [] {
+        const fastconv::Kernel avx512 = fastconv::kernelAvx512(), avx2 = fastconv::kernelAvx2();
+        if (avx512.run3 && checkHardwareSupport(CV_CPU_AVX_512F))
+            return avx512;
+        if (avx2.run3 && checkHardwareSupport(CV_CPU_AVX2) && checkHardwareSupport(CV_CPU_FMA3))
+            return avx2;
+        return fastconv::Kernel{"none", 0, 0, nullptr, nullptr};
+    }();
+    return k;
+}
+
+size_t roundUp(size_t x, size_t a) { return (x + a - 1) / a * a; }
+
+class ConvLayer CV_FINAL : public dnn::Layer
+{
+public:
+    explicit ConvLayer(const dnn::LayerParams& params) : Layer(params)
+    {
+        kernel = bestKernel();
+        if (!kernel.run3)
+            CV_Error(Error::StsNotImplemented, "mlsd: MlsdConv needs AVX2+FMA or AVX-512 (the loader should not have used it)");
+        dilation = params.get<int>("mlsd_dilation", 1);
+        activation = params.get<int>("mlsd_activation", fastconv::ACT_NONE);
+        if (blobs.empty() || blobs.size() > 2 || blobs[0].dims != 4 || blobs[0].type() != CV_32F ||
+            blobs[0].size[2] != blobs[0].size[3] || (blobs[0].size[2] != 3 && blobs[0].size[2] != 1) ||
+            dilation < 1 || dilation > 64)
+            CV_Error(Error::StsBadArg, "mlsd: MlsdConv '" + name + "' needs a float 3x3 or 1x1 weight and a dilation in 1..64");
+        taps = blobs[0].size[2] * blobs[0].size[3];
+        cout = blobs[0].size[0];
+        cin = blobs[0].size[1];
+        if (blobs.size() == 2 && int(blobs[1].total()) != cout)
+            CV_Error(Error::StsBadArg, "mlsd: MlsdConv '" + name + "' has a bias that does not match its weight");
+
+        // Weights packed as the kernel reads them: per block of mr output channels, per input
+        // channel and tap, the mr weights side by side (broadcast one by one).
+        const int mr = kernel.mr, blocksN = (cout + mr - 1) / mr;
+        packed.assign(size_t(blocksN) * cin * taps * mr, 0.f);
+        bias.assign(size_t(blocksN) * mr, 0.f);
+        const float* w = blobs[0].ptr<float>();
+        for (int o = 0; o < cout; o++)
+            for (int c = 0; c < cin; c++)
+                for (int k = 0; k < taps; k++)
+                    packed[((size_t(o / mr) * cin + c) * taps + k) * mr + o % mr] = w[(size_t(o) * cin + c) * taps + k];
+        if (blobs.size() == 2)
+        {
+            Mat b = blobs[1].reshape(1, 1);
+            for (int o = 0; o < cout; o++)
+                bias[o] = b.at<float>(o);
+        }
+        blocks = blocksN;
+    }
+
+    static Ptr<dnn::Layer> create(dnn::LayerParams& params) { return makePtr<ConvLayer>(params); }
+
+    bool getMemoryShapes(const std::vector<dnn::MatShape>& inputs, const int /*requiredOutputs*/,
+                         std::vector<dnn::MatShape>& outputs, std::vector<dnn::MatShape>& internals) const CV_OVERRIDE
+    {
+        if (inputs.size() != 1 || inputs[0].size() != 4 || inputs[0][1] != cin)
+            CV_Error(Error::StsBadArg, "mlsd: MlsdConv '" + name + "' expects one NCHW input with " + std::to_string(cin) + " channels");
+        outputs.assign(1, inputs[0]);
+        outputs[0][1] = cout;
+        if (taps == 1)
+        {
+            // The positions past the last whole tile, run through small zero-padded buffers.
+            internals.assign(1, dnn::MatShape{1, cin * kernel.tileSize});
+            internals.push_back(dnn::MatShape{1, cout * kernel.tileSize});
+            return false;
+        }
+        const Geometry g = geometry(inputs[0][2], inputs[0][3]);
+        internals.assign(1, dnn::MatShape{1, int(size_t(cin) * g.planeStride)});
+        internals.push_back(dnn::MatShape{1, int(size_t(blocks) * kernel.mr * g.outStride)});
+        return false;
+    }
+
+    void forward(InputArrayOfArrays inputsArr, OutputArrayOfArrays outputsArr, OutputArrayOfArrays internalsArr) CV_OVERRIDE
+    {
+        CV_TRACE_FUNCTION();
+        std::vector<Mat> inputs, outputs, internals;
+        inputsArr.getMatVector(inputs);
+        outputsArr.getMatVector(outputs);
+        internalsArr.getMatVector(internals);
+        const Mat& src = inputs[0];
+        Mat& dst = outputs[0];
+        if (taps == 1)
+            return forward1x1(src, dst, internals);
+        const int H = src.size[2], W = src.size[3], d = dilation;
+        const Geometry g = geometry(H, W);
+        float* padded = internals[0].ptr<float>();
+        float* flat = internals[1].ptr<float>();
+
+        fastconv::Problem p = problem();
+        p.input = padded;
+        p.planeStride = g.planeStride;
+        for (int ky = 0; ky < 3; ky++)
+            for (int kx = 0; kx < 3; kx++)
+                p.offsets[ky * 3 + kx] = (ky * g.wp + kx) * d;
+        p.output = flat;
+        p.outStride = g.outStride;
+
+        for (int n = 0; n < src.size[0]; n++)
+        {
+            const float* in = src.ptr<float>(n);
+            // Zero-padded copy of the input planes (rows of W + 2d, d zero rows above and below).
+            parallel_for_(Range(0, cin), [&](const Range& r) {
+                for (int c = r.start; c < r.end; c++)
+                {
+                    float* plane = padded + size_t(c) * g.planeStride;
+                    const float* s = in + size_t(c) * H * W;
+                    std::fill(plane, plane + size_t(d) * g.wp + d, 0.f);
+                    for (int y = 0; y < H; y++)
+                    {
+                        float* row = plane + size_t(y + d) * g.wp + d;
+                        std::copy(s + size_t(y) * W, s + size_t(y + 1) * W, row);
+                        std::fill(row + W, row + W + 2 * d, 0.f);  // right pad, next row's left pad
+                    }
+                    std::fill(plane + size_t(H + d) * g.wp + d, plane + g.planeStride, 0.f);
+                }
+            });
+            const int tiles = int(g.outStride / kernel.tileSize);
+            runParallel(p, tiles, kernel.run3);
+            // Flattened positions back to H x W planes, dropping the 2d padding columns.
+            float* out = dst.ptr<float>(n);
+            parallel_for_(Range(0, cout), [&](const Range& r) {
+                for (int o = r.start; o < r.end; o++)
+                    for (int y = 0; y < H; y++)
+                        std::copy(flat + size_t(o) * g.outStride + size_t(y) * g.wp,
+                                  flat + size_t(o) * g.outStride + size_t(y) * g.wp + W,
+                                  out + (size_t(o) * H + y) * W);
+            });
+        }
+    }
+
+    void forward1x1(const Mat& src, Mat& dst, std::vector<Mat>& internals)
+    {
+        const int HW = src.size[2] * src.size[3], T = kernel.tileSize, full = HW / T, rem = HW - full * T;
+        fastconv::Problem p = problem();
+        p.planeStride = p.outStride = size_t(HW);
+        for (int n = 0; n < src.size[0]; n++)
+        {
+            // Whole tiles straight from the input planes into the output planes.
+            p.input = src.ptr<float>(n);
+            p.output = dst.ptr<float>(n);
+            runParallel(p, full, kernel.run1);
+            if (rem == 0)
+                continue;
+            float* tailIn = internals[0].ptr<float>();
+            float* tailOut = internals[1].ptr<float>();
+            std::fill(tailIn, tailIn + size_t(cin) * T, 0.f);
+            for (int c = 0; c < cin; c++)
+                std::copy(p.input + size_t(c) * HW + size_t(full) * T, p.input + size_t(c + 1) * HW, tailIn + size_t(c) * T);
+            fastconv::Problem t = p;
+            t.input = tailIn;
+            t.output = tailOut;
+            t.planeStride = t.outStride = size_t(T);
+            kernel.run1(t, 0, 1);
+            for (int o = 0; o < cout; o++)
+                std::copy(tailOut + size_t(o) * T, tailOut + size_t(o) * T + rem, p.output + size_t(o) * HW + size_t(full) * T);
+        }
+    }
+
+    fastconv::Problem problem() const
+    {
+        fastconv::Problem p;
+        std::memset(&p, 0, sizeof(p));
+        p.cin = cin;
+        p.cinBlock = 1 << 30;  // measured: chunking input channels (16, 32) is 5-10% slower here
+        p.weights = packed.data();
+        p.bias = bias.data();
+        p.cout = cout;
+        p.activation = activation;
+        return p;
+    }
+
+    static void runParallel(const fastconv::Problem& p, int tiles, void (*run)(const fastconv::Problem&, int, int))
+    {
+        if (tiles <= 0)
+            return;
+        parallel_for_(Range(0, tiles), [&](const Range& r) { run(p, r.start, r.end); },
+                      std::min(double(tiles), 8.0 * std::max(1, getNumThreads())));
+    }
+
+    int64 getFLOPS(const std::vector<dnn::MatShape>& inputs, const std::vector<dnn::MatShape>& outputs) const CV_OVERRIDE
+    {
+        CV_UNUSED(inputs);
+        return int64(dnn::total(outputs[0])) * cin * taps * 2;
+    }
+
+private:
+    struct Geometry
+    {
+        int wp;              // padded row length, W + 2d
+        size_t outStride;    // H * wp positions, rounded up to whole tiles
+        size_t planeStride;  // padded plane, plus what the last tile's loads read beyond it
+    };
+
+    Geometry geometry(int H, int W) const
+    {
+        Geometry g;
+        const int d = dilation;
+        g.wp = W + 2 * d;
+        g.outStride = roundUp(size_t(H) * g.wp, size_t(kernel.tileSize));
+        g.planeStride = roundUp(size_t(H + 2 * d) * g.wp + kernel.tileSize + 2 * d, 16);
+        return g;
+    }
+
+    fastconv::Kernel kernel;
+    int dilation = 1, activation = 0, cin = 0, cout = 0, blocks = 0, taps = 9;
+    std::vector<float> packed, bias;
+};
+
+const onnx::AttributeProto* attr(const onnx::NodeProto& n, const char* name)
+{
+    for (const auto& a : n.attribute())
+        if (a.name() == name)
+            return &a;
+    return nullptr;
+}
+
+std::vector<int64_t> ints(const onnx::NodeProto& n, const char* name, std::vector<int64_t> def)
+{
+    const onnx::AttributeProto* a = attr(n, name);
+    return a ? std::vector<int64_t>(a->ints().begin(), a->ints().end()) : def;
+}
+
+onnx::AttributeProto intAttr(const char* name, int64_t v)
+{
+    onnx::AttributeProto a;
+    a.set_name(name);
+    a.set_type(onnx::AttributeProto::INT);
+    a.set_i(v);
+    return a;
+}
+
+} // namespace
+
+bool customConvolutionAvailable()
+{
+    return bestKernel().run3 != nullptr;
+}
+
+const char* customConvolutionKernel()
+{
+    return bestKernel().name;
+}
+
+bool useCustomConvolution(const LineSegmentDetector::Params& p)
+{
+    return p.fastConvolution && customConvolutionAvailable() && p.target == dnn::DNN_TARGET_CPU &&
+           (p.backend == dnn::DNN_BACKEND_OPENCV || p.backend == dnn::DNN_BACKEND_DEFAULT);
+}
+
+int routeConvolutions(onnx::ModelProto& model)
+{
+    CV_TRACE_FUNCTION();
+    if (!customConvolutionAvailable())
+        return 0;
+    static std::once_flag registered;
+    std::call_once(registered, [] { dnn::LayerFactory::registerLayer(kLayerType, ConvLayer::create); });
+
+    onnx::GraphProto& g = *model.mutable_graph();
+    std::unordered_map<std::string, const onnx::TensorProto*> inits;
+    for (const auto& t : g.initializer())
+        inits[t.name()] = &t;
+    std::unordered_map<std::string, int> uses;
+    for (const auto& n : g.node())
+        for (const auto& in : n.input())
+            uses[in]++;
+    for (const auto& o : g.output())
+        uses[o.name()] += 2;  // a graph output is never fused away
+
+    int routed = 0;
+    std::vector<int> dropped;
+    for (int i = 0; i < g.node_size(); i++)
+    {
+        onnx::NodeProto& n = *g.mutable_node(i);
+        if (n.op_type() != "Conv" || n.input_size() < 2 || !inits.count(n.input(1)))
+            continue;
+        const onnx::TensorProto& w = *inits[n.input(1)];
+        const std::vector<int64_t> k = ints(n, "kernel_shape", {w.dims_size() == 4 ? w.dims(2) : 0, w.dims_size() == 4 ? w.dims(3) : 0});
+        const std::vector<int64_t> s = ints(n, "strides", {1, 1}), dil = ints(n, "dilations", {1, 1});
+        const std::vector<int64_t> pads = ints(n, "pads", {0, 0, 0, 0});
+        const onnx::AttributeProto* group = attr(n, "group");
+        const onnx::AttributeProto* autoPad = attr(n, "auto_pad");
+        const bool bias = n.input_size() > 2 && !n.input(2).empty();
+        // 3x3 with "same" padding (pads = dilation), or 1x1 without; stride 1, one group.
+        const bool k3 = k == std::vector<int64_t>{3, 3} && dil.size() == 2 && dil[0] == dil[1] && dil[0] >= 1 &&
+                        dil[0] <= 64 && pads == std::vector<int64_t>(4, dil[0]);
+        const bool k1 = k == std::vector<int64_t>{1, 1} && dil == std::vector<int64_t>{1, 1} &&
+                        pads == std::vector<int64_t>(4, 0);
+        if (w.dims_size() != 4 || w.data_type() != onnx::TensorProto::FLOAT || !(k3 || k1) ||
+            s != std::vector<int64_t>{1, 1} || (group && group->i() != 1) ||
+            (autoPad && autoPad->s() != "NOTSET") || (bias && !inits.count(n.input(2))) || w.dims(1) < 4)
+            continue;
+
+        int act = fastconv::ACT_NONE;
+        if (uses[n.output(0)] == 1 && i + 1 <= g.node_size())
+        {
+            for (int j = 0; j < g.node_size(); j++)
+            {
+                const onnx::NodeProto& m = g.node(j);
+                if (m.input_size() < 1 || m.input(0) != n.output(0))
+                    continue;
+                const onnx::AttributeProto* lo = attr(m, "min");
+                const onnx::AttributeProto* hi = attr(m, "max");
+                if (m.op_type() == "Relu")
+                    act = fastconv::ACT_RELU;
+                else if (m.op_type() == "Clip" && m.input_size() == 1 && lo && hi && lo->f() == 0.f && hi->f() == 6.f)
+                    act = fastconv::ACT_RELU6;
+                if (act != fastconv::ACT_NONE)
+                {
+                    n.set_output(0, m.output(0));
+                    dropped.push_back(j);
+                }
+                break;
+            }
+        }
+        const int64_t d = dil[0];
+        n.set_op_type(kLayerType);
+        n.clear_attribute();
+        *n.add_attribute() = intAttr("mlsd_dilation", d);
+        *n.add_attribute() = intAttr("mlsd_activation", act);
+        routed++;
+    }
+    std::sort(dropped.begin(), dropped.end());
+    for (int j = int(dropped.size()) - 1; j >= 0; j--)
+        g.mutable_node()->DeleteSubrange(dropped[j], 1);
+    return routed;
+}
+
+}}} // namespace cv::mlsd::detail
