@@ -26,17 +26,18 @@ done
 awk -v threads="$threads" -v runs="$runs" -v image="$image" '
   FNR == NR { ort[$1] = $3; next }
   $1 == "peak_gflops" { peak = $3 }
-  $1 == "model" { n++; key[n] = $2; det[n] = $3; pre[n] = $4; net[n] = $5; dec[n] = $6; gf[n] = $7; seg[n] = $8 }
+  $1 == "kernel" { kernel = $2 }
+  $1 == "model" { n++; key[n] = $2; det[n] = $3; pre[n] = $4; net[n] = $5; dec[n] = $6; gf[n] = $7; seg[n] = $8; stock[n] = $9 }
   $1 == "layer" { layers[$2] = layers[$2] sprintf("%s %.1f ms; ", $4, $3) }
   $1 == "lsd" { lsd = $2 } $1 == "fld" { fld = $2 }
   $1 == "aspect" { na++; ak[na] = $2; ain[na] = $3; asq[na] = $4; aar[na] = $5; an1[na] = $6; an2[na] = $7; af[na] = $8 }
   END {
-    printf "Image %s, %d threads, median of %d runs; FMA peak measured %.0f GFLOP/s.\n\n", image, threads, runs, peak
-    print "| model | GFLOP | ours detect() ms | pre / net / decode ms | ONNX Runtime ms | ours/ORT (detect) | ours/ORT (network) | ours GFLOP/s (% peak) | ORT GFLOP/s (% peak) |"
-    print "|---|---|---|---|---|---|---|---|---|"
+    printf "Image %s, %d threads, median of %d runs; FMA peak measured %.0f GFLOP/s; custom convolution kernel: %s.\n\n", image, threads, runs, peak, kernel
+    print "| model | GFLOP | ours detect() ms | pre / net / decode ms | stock cv::dnn net ms | ONNX Runtime ms | ours/ORT (detect) | ours/ORT (network) | ours GFLOP/s (% peak) | ORT GFLOP/s (% peak) |"
+    print "|---|---|---|---|---|---|---|---|---|---|"
     for (i = 1; i <= n; i++) {
       k = key[i]; o = ort[k]
-      printf "| %s | %.1f | %.1f | %.1f / %.1f / %.2f | %.1f | %.2f | %.2f | %.0f (%.0f%%) | %.0f (%.0f%%) |\n", k, gf[i], det[i], pre[i], net[i], dec[i], o, det[i] / o, net[i] / o, gf[i] / net[i] * 1000, 100 * gf[i] / net[i] * 1000 / peak, gf[i] / o * 1000, 100 * gf[i] / o * 1000 / peak
+      printf "| %s | %.1f | %.1f | %.1f / %.1f / %.2f | %.1f | %.1f | %.2f | %.2f | %.0f (%.0f%%) | %.0f (%.0f%%) |\n", k, gf[i], det[i], pre[i], net[i], dec[i], stock[i], o, det[i] / o, net[i] / o, gf[i] / net[i] * 1000, 100 * gf[i] / net[i] * 1000 / peak, gf[i] / o * 1000, 100 * gf[i] / o * 1000 / peak
     }
     printf "\nClassical, same image: LSD %.1f ms, FLD %.1f ms.\n\nCostliest layers (ours):\n", lsd, fld
     for (i = 1; i <= n; i++) printf "- %s: %s\n", key[i], layers[key[i]]

@@ -103,7 +103,8 @@ double convGflop(cv::dnn::Net& net, const cv::dnn::MatShape& input)
     for (size_t i = 0; i < ids.size(); i++)
     {
         cv::Ptr<cv::dnn::Layer> layer = net.getLayer(ids[i]);
-        if (layer->type != "Convolution" || layer->blobs.empty() || outs[i].empty() || outs[i][0].size() != 4)
+        if ((layer->type != "Convolution" && layer->type != "MlsdConv") || layer->blobs.empty() || outs[i].empty() ||
+            outs[i][0].size() != 4)
             continue;
         flop += 2.0 * double(layer->blobs[0].total()) * outs[i][0][2] * outs[i][0][3];
     }
@@ -138,6 +139,7 @@ int main(int argc, char** argv)
     try
     {
         std::printf("peak_gflops %d %.1f\n", threads, fmaPeakGflops(threads));
+        std::printf("kernel %s\n", cv::mlsd::detail::customConvolutionKernel());
         for (const char* key : {"320x320_tiny", "320x320_large", "512x512_tiny", "512x512_large"})
         {
             const std::string path = models + "/mlsd_" + key + ".onnx";
@@ -146,16 +148,35 @@ int main(int argc, char** argv)
             const double detectMs = medianMs(runs, [&] { lsd->detect(img, lines); });
 
             cv::mlsd::detail::ModelInfo info;
-            cv::dnn::Net net = cv::mlsd::detail::loadModel(path, info);
+            // The network as detect() runs it (custom convolution layers where the CPU allows),
+            // and with cv::dnn's own layers only, timed alternately.
+            cv::dnn::Net net = cv::mlsd::detail::loadModel(path, info, cv::mlsd::detail::useCustomConvolution(cv::mlsd::LineSegmentDetector::Params()));
+            cv::dnn::Net stock = cv::mlsd::detail::loadModel(path, info, false);
             cv::Mat blob, maps;
             const double preMs = medianMs(runs, [&] { cv::mlsd::detail::makeInputBlob(img, info.inputSize, info.inputChannels, blob); });
-            const double netMs = medianMs(runs, [&] { net.setInput(blob); maps = net.forward(info.outputName); });
+            double netMs = 0, stockMs = 0;
+            {
+                std::vector<double> a, b;
+                net.setInput(blob); net.forward(info.outputName); stock.setInput(blob); stock.forward(info.outputName);
+                for (int r = 0; r < runs; r++)
+                {
+                    int64 t0 = cv::getTickCount();
+                    net.setInput(blob); maps = net.forward(info.outputName);
+                    int64 t1 = cv::getTickCount();
+                    stock.setInput(blob); stock.forward(info.outputName);
+                    int64 t2 = cv::getTickCount();
+                    a.push_back((t1 - t0) * 1000.0 / cv::getTickFrequency());
+                    b.push_back((t2 - t1) * 1000.0 / cv::getTickFrequency());
+                }
+                std::sort(a.begin(), a.end()); std::sort(b.begin(), b.end());
+                netMs = a[a.size() / 2]; stockMs = b[b.size() / 2];
+            }
             maps = maps.clone();
             const double decMs = medianMs(runs, [&] {
                 cv::mlsd::decodeSegments(maps, info.inputSize, img.size(), cv::mlsd::LineSegmentDetector::Params(), lines);
             });
             const double gflop = convGflop(net, cv::dnn::MatShape{1, info.inputChannels, info.inputSize.height, info.inputSize.width});
-            std::printf("model %s %.3f %.3f %.3f %.3f %.3f %zu\n", key, detectMs, preMs, netMs, decMs, gflop, lines.size());
+            std::printf("model %s %.3f %.3f %.3f %.3f %.3f %zu %.3f\n", key, detectMs, preMs, netMs, decMs, gflop, lines.size(), stockMs);
 
             // Costliest layers of the last forward pass.
             net.setInput(blob);

@@ -93,6 +93,105 @@ void runTiles(const Problem& p, int tileBegin, int tileEnd)
     }
 }
 
+// Winograd F(2x2, 3x3) transforms (Lavin & Gray, 2016) for the 3x3 layers without dilation: 16
+// products per 2x2 outputs instead of 36, the products being 16 independent GEMMs (one per
+// transformed tap xi, U[xi] (cout x cin) times V[xi] (cin x tiles)) that the 1x1 kernel above
+// runs. Transforms go VEC tiles at a time along a tile row: the padded input is stored with even
+// and odd columns apart (E[k] = padded column 2k, O[k] = 2k + 1), so the 4 columns of tiles
+// tx..tx+VEC-1 are the vectors E[tx..], O[tx..], E[tx+1..], O[tx+1..]; the output rows are
+// written the same way and interleaved when copied out.
+//
+//   B^T = [1 0 -1 0; 0 1 1 0; 0 -1 1 0; 0 1 0 -1],  A^T = [1 1 1 0; 0 1 -1 -1].
+
+// One chunk, tile rows [ty0, ty0 + rows) x columns [tx0, tx0 + cw): V[xi][c][r * cw + tx] for all
+// input channels.
+template <int VEC>
+void winogradInput(const WinogradChunk& w)
+{
+    typedef float vf __attribute__((vector_size(VEC * sizeof(float))));
+    for (int c = 0; c < w.cin; c++)
+        for (int r = 0; r < w.rows; r++)
+        {
+            const float* base = w.padded + size_t(c) * w.planeStride + size_t(2 * (w.ty0 + r)) * w.rowLen;
+            float* v = w.V + size_t(c) * w.positions + size_t(r) * w.cw;
+            for (int tx = 0; tx < w.cw; tx += VEC)
+            {
+                vf d[4][4];
+                for (int i = 0; i < 4; i++)
+                {
+                    const float* row = base + size_t(i) * w.rowLen + w.tx0;
+                    std::memcpy(&d[i][0], row + tx, sizeof(vf));
+                    std::memcpy(&d[i][1], row + w.oddOffset + tx, sizeof(vf));
+                    std::memcpy(&d[i][2], row + tx + 1, sizeof(vf));
+                    std::memcpy(&d[i][3], row + w.oddOffset + tx + 1, sizeof(vf));
+                }
+                vf t[4][4];
+                for (int j = 0; j < 4; j++)
+                {
+                    t[0][j] = d[0][j] - d[2][j];
+                    t[1][j] = d[1][j] + d[2][j];
+                    t[2][j] = d[2][j] - d[1][j];
+                    t[3][j] = d[1][j] - d[3][j];
+                }
+                for (int i = 0; i < 4; i++)
+                {
+                    const vf x[4] = {t[i][0] - t[i][2], t[i][1] + t[i][2], t[i][2] - t[i][1], t[i][1] - t[i][3]};
+                    for (int j = 0; j < 4; j++)
+                        std::memcpy(v + size_t(i * 4 + j) * w.cin * w.positions + tx, &x[j], sizeof(vf));
+                }
+            }
+        }
+}
+
+// M[xi][o][r * cw + tx] -> the 2x2 outputs of those tiles, plus bias and activation, into
+// output rows stored even columns then odd ones (outRowLen apart, odd ones at oddOffset).
+template <int VEC>
+void winogradOutput(const WinogradChunk& w)
+{
+    typedef float vf __attribute__((vector_size(VEC * sizeof(float))));
+    const vf zero = {};
+    const vf six = 6.0f - zero;
+    for (int o = 0; o < w.cout; o++)
+    {
+        const vf b = w.bias[o] - zero;
+        for (int r = 0; r < w.rows; r++)
+        {
+            const float* m = w.M + size_t(o) * w.positions + size_t(r) * w.cw;
+            float* out0 = w.out + size_t(o) * w.outPlaneStride + size_t(2 * (w.ty0 + r)) * w.outRowLen + w.tx0;
+            float* out1 = out0 + w.outRowLen;
+            for (int tx = 0; tx < w.cw; tx += VEC)
+            {
+                vf x[16];
+                for (int k = 0; k < 16; k++)
+                    std::memcpy(&x[k], m + size_t(k) * w.cout * w.positions + tx, sizeof(vf));
+                vf t[2][4];
+                for (int j = 0; j < 4; j++)
+                {
+                    t[0][j] = x[j] + x[4 + j] + x[8 + j];
+                    t[1][j] = x[4 + j] - x[8 + j] - x[12 + j];
+                }
+                vf y[2][2];
+                for (int i = 0; i < 2; i++)
+                {
+                    y[i][0] = t[i][0] + t[i][1] + t[i][2] + b;
+                    y[i][1] = t[i][1] - t[i][2] - t[i][3] + b;
+                    for (int j = 0; j < 2; j++)
+                    {
+                        if (w.activation != ACT_NONE)
+                            y[i][j] = y[i][j] > zero ? y[i][j] : zero;
+                        if (w.activation == ACT_RELU6)
+                            y[i][j] = y[i][j] < six ? y[i][j] : six;
+                    }
+                }
+                std::memcpy(out0 + tx, &y[0][0], sizeof(vf));
+                std::memcpy(out0 + w.outOddOffset + tx, &y[0][1], sizeof(vf));
+                std::memcpy(out1 + tx, &y[1][0], sizeof(vf));
+                std::memcpy(out1 + w.outOddOffset + tx, &y[1][1], sizeof(vf));
+            }
+        }
+    }
+}
+
 }}}} // namespace cv::mlsd::detail::fastconv
 
 #endif

@@ -39,7 +39,7 @@ fastconv::Kernel bestKernel()
             return avx512;
         if (avx2.run3 && checkHardwareSupport(CV_CPU_AVX2) && checkHardwareSupport(CV_CPU_FMA3))
             return avx2;
-        return fastconv::Kernel{"none", 0, 0, nullptr, nullptr};
+        return fastconv::Kernel{"none", 0, 0, nullptr, nullptr, 0, nullptr, nullptr};
     }();
     return k;
 }
@@ -83,6 +83,37 @@ public:
                 bias[o] = b.at<float>(o);
         }
         blocks = blocksN;
+
+        // Winograd F(2x2, 3x3) where it pays: no dilation, and enough channels that the GEMMs
+        // outweigh the transforms.
+        winograd = taps == 9 && dilation == 1 && cin >= 16 && cout >= 16 && params.get<int>("mlsd_winograd", 1) != 0;
+        if (winograd)
+        {
+            // U[xi] = (G g G^T) per (o, c), G = [1 0 0; .5 .5 .5; .5 -.5 .5; 0 0 1], packed per xi as the
+            // 1x1 kernel reads weights.
+            wgWeights.assign(size_t(16) * blocksN * cin * mr, 0.f);
+            for (int o = 0; o < cout; o++)
+                for (int c = 0; c < cin; c++)
+                {
+                    const float* g = w + (size_t(o) * cin + c) * 9;
+                    float gg[4][3];
+                    for (int j = 0; j < 3; j++)
+                    {
+                        gg[0][j] = g[j];
+                        gg[1][j] = 0.5f * (g[j] + g[3 + j] + g[6 + j]);
+                        gg[2][j] = 0.5f * (g[j] - g[3 + j] + g[6 + j]);
+                        gg[3][j] = g[6 + j];
+                    }
+                    for (int i = 0; i < 4; i++)
+                    {
+                        const float u[4] = {gg[i][0], 0.5f * (gg[i][0] + gg[i][1] + gg[i][2]),
+                                            0.5f * (gg[i][0] - gg[i][1] + gg[i][2]), gg[i][2]};
+                        for (int j = 0; j < 4; j++)
+                            wgWeights[((size_t(i * 4 + j) * blocksN + o / mr) * cin + c) * mr + o % mr] = u[j];
+                    }
+                }
+            zeros.assign(size_t(blocksN) * mr, 0.f);
+        }
     }
 
     static Ptr<dnn::Layer> create(dnn::LayerParams& params) { return makePtr<ConvLayer>(params); }
@@ -99,6 +130,13 @@ public:
             // The positions past the last whole tile, run through small zero-padded buffers.
             internals.assign(1, dnn::MatShape{1, cin * kernel.tileSize});
             internals.push_back(dnn::MatShape{1, cout * kernel.tileSize});
+            return false;
+        }
+        if (winograd)
+        {
+            const WinogradGeometry g = winogradGeometry(inputs[0][2], inputs[0][3]);
+            internals.assign(1, dnn::MatShape{1, int(size_t(cin) * g.planeStride)});
+            internals.push_back(dnn::MatShape{1, int(size_t(cout) * g.outPlaneStride)});
             return false;
         }
         const Geometry g = geometry(inputs[0][2], inputs[0][3]);
@@ -118,6 +156,8 @@ public:
         Mat& dst = outputs[0];
         if (taps == 1)
             return forward1x1(src, dst, internals);
+        if (winograd)
+            return forwardWinograd(src, dst, internals);
         const int H = src.size[2], W = src.size[3], d = dilation;
         const Geometry g = geometry(H, W);
         float* padded = internals[0].ptr<float>();
@@ -193,6 +233,108 @@ public:
         }
     }
 
+    void forwardWinograd(const Mat& src, Mat& dst, std::vector<Mat>& internals)
+    {
+        const int H = src.size[2], W = src.size[3];
+        const WinogradGeometry g = winogradGeometry(H, W);
+        float* padded = internals[0].ptr<float>();
+        float* outRows = internals[1].ptr<float>();
+        const int rowChunks = (g.th + g.rowsPerChunk - 1) / g.rowsPerChunk, colChunks = g.twp / g.cw;
+        const int chunks = rowChunks * colChunks;
+        for (int n = 0; n < src.size[0]; n++)
+        {
+            const float* in = src.ptr<float>(n);
+            // Padded planes (one zero row and column before, up to 2 after), even / odd columns apart.
+            parallel_for_(Range(0, cin), [&](const Range& r) {
+                for (int c = r.start; c < r.end; c++)
+                {
+                    float* plane = padded + size_t(c) * g.planeStride;
+                    const float* s = in + size_t(c) * H * W;
+                    std::fill(plane, plane + g.rowLen, 0.f);
+                    std::fill(plane + size_t(H + 1) * g.rowLen, plane + g.planeStride, 0.f);
+                    for (int y = 0; y < H; y++)
+                    {
+                        // Padded column x + 1: E[k] = input column 2k - 1, O[k] = input column 2k.
+                        float* e = plane + size_t(y + 1) * g.rowLen;
+                        float* o = e + g.oddOffset;
+                        const float* sr = s + size_t(y) * W;
+                        std::fill(e, e + g.rowLen, 0.f);
+                        for (int k = 1; 2 * k - 1 < W; k++)
+                            e[k] = sr[2 * k - 1];
+                        for (int k = 0; 2 * k < W; k++)
+                            o[k] = sr[2 * k];
+                    }
+                }
+            });
+            parallel_for_(Range(0, chunks), [&](const Range& r) {
+                // Transformed input and products of one chunk, per thread (kept between calls).
+                static thread_local std::vector<float> buf;
+                for (int k = r.start; k < r.end; k++)
+                {
+                    fastconv::WinogradChunk w;
+                    w.padded = padded;
+                    w.planeStride = g.planeStride;
+                    w.rowLen = g.rowLen;
+                    w.oddOffset = g.oddOffset;
+                    w.cin = cin;
+                    w.cout = cout;
+                    w.ty0 = (k / colChunks) * g.rowsPerChunk;
+                    w.rows = std::min(g.rowsPerChunk, g.th - w.ty0);
+                    w.tx0 = (k % colChunks) * g.cw;
+                    w.cw = g.cw;
+                    w.positions = g.positions;
+                    const size_t need = size_t(16) * (cin + cout) * g.positions;
+                    if (buf.size() < need)
+                        buf.assign(need, 0.f);
+                    w.V = buf.data();
+                    w.M = buf.data() + size_t(16) * cin * g.positions;
+                    w.bias = bias.data();
+                    w.activation = activation;
+                    w.out = outRows;
+                    w.outPlaneStride = g.outPlaneStride;
+                    w.outRowLen = g.outRowLen;
+                    w.outOddOffset = g.outOddOffset;
+                    // Positions past this chunk's tiles are never read back, but stay zero so
+                    // that the GEMMs never meet stale denormals or NaNs.
+                    const size_t used = size_t(w.rows) * g.cw;
+                    for (size_t i = 0; i < size_t(16) * cin; i++)
+                        std::fill(w.V + i * g.positions + used, w.V + (i + 1) * g.positions, 0.f);
+                    kernel.winogradInput(w);
+                    fastconv::Problem p = problem();
+                    p.bias = zeros.data();
+                    p.activation = fastconv::ACT_NONE;
+                    p.planeStride = p.outStride = g.positions;
+                    for (int xi = 0; xi < 16; xi++)
+                    {
+                        p.input = w.V + size_t(xi) * cin * g.positions;
+                        p.weights = wgWeights.data() + size_t(xi) * blocks * cin * kernel.mr;
+                        p.output = w.M + size_t(xi) * cout * g.positions;
+                        kernel.run1(p, 0, int(g.positions / kernel.tileSize));
+                    }
+                    kernel.winogradOutput(w);
+                }
+            }, chunks);
+            // Even / odd output columns back into H x W planes.
+            float* out = dst.ptr<float>(n);
+            parallel_for_(Range(0, cout), [&](const Range& r) {
+                for (int o = r.start; o < r.end; o++)
+                    for (int y = 0; y < H; y++)
+                    {
+                        const float* e = outRows + size_t(o) * g.outPlaneStride + size_t(y) * g.outRowLen;
+                        const float* od = e + g.outOddOffset;
+                        float* d = out + (size_t(o) * H + y) * W;
+                        for (int x = 0; x + 1 < W; x += 2)
+                        {
+                            d[x] = e[x / 2];
+                            d[x + 1] = od[x / 2];
+                        }
+                        if (W & 1)
+                            d[W - 1] = e[W / 2];
+                    }
+            });
+        }
+    }
+
     fastconv::Problem problem() const
     {
         fastconv::Problem p;
@@ -228,6 +370,39 @@ private:
         size_t planeStride;  // padded plane, plus what the last tile's loads read beyond it
     };
 
+    struct WinogradGeometry
+    {
+        int th, twp;                     // tile rows, tiles per row (a multiple of the vector)
+        int rowsPerChunk, cw;            // a chunk: tile rows x tile columns
+        size_t rowLen, oddOffset, planeStride;        // padded input
+        size_t positions;                             // per channel in a chunk, whole kernel tiles
+        size_t outRowLen, outOddOffset, outPlaneStride;
+    };
+
+    WinogradGeometry winogradGeometry(int H, int W) const
+    {
+        WinogradGeometry g;
+        g.th = (H + 1) / 2;
+        const int tw = (W + 1) / 2;
+        // Tiles per row in whole kernel tiles when a row holds more than one (the GEMM's positions
+        // are whole kernel tiles anyway), else in whole vectors.
+        g.twp = int(roundUp(size_t(tw), size_t(tw > kernel.tileSize ? kernel.tileSize : kernel.vec)));
+        g.oddOffset = roundUp(size_t(g.twp) + 1, 16);  // loads reach E[twp], O[twp]
+        g.rowLen = 2 * g.oddOffset;
+        g.planeStride = size_t(2 * g.th + 2) * g.rowLen;
+        // One kernel tile of positions (48 on AVX-512) a chunk where the row allows, so that a chunk's
+        // transformed input and products (16 x (cin + cout) x 48 floats) stay in L2; measured
+        // against whole tile rows (1.3x faster transforms at 256 x 256).
+        const int target = kernel.tileSize;
+        g.cw = g.twp >= target && g.twp % target == 0 ? target : g.twp;
+        g.rowsPerChunk = g.cw == g.twp ? std::max(1, target / g.twp) : 1;
+        g.positions = roundUp(size_t(g.rowsPerChunk) * g.cw, size_t(kernel.tileSize));
+        g.outOddOffset = size_t(g.twp);
+        g.outRowLen = 2 * size_t(g.twp);
+        g.outPlaneStride = size_t(2 * g.th) * g.outRowLen;
+        return g;
+    }
+
     Geometry geometry(int H, int W) const
     {
         Geometry g;
@@ -240,7 +415,8 @@ private:
 
     fastconv::Kernel kernel;
     int dilation = 1, activation = 0, cin = 0, cout = 0, blocks = 0, taps = 9;
-    std::vector<float> packed, bias;
+    bool winograd = false;
+    std::vector<float> packed, bias, wgWeights, zeros;
 };
 
 const onnx::AttributeProto* attr(const onnx::NodeProto& n, const char* name)

@@ -31,6 +31,27 @@ struct Problem
     int activation;        //!< Activation
 };
 
+// One chunk of tile rows of a Winograd F(2x2, 3x3) convolution (conv_kernel.hpp).
+struct WinogradChunk
+{
+    // Input: cin planes, planeStride apart, of padded rows rowLen apart; even columns first,
+    // odd ones oddOffset further.
+    const float* padded;
+    size_t planeStride, rowLen, oddOffset;
+    int cin, cout;
+    int ty0, rows;         //!< first tile row, tile rows
+    int tx0, cw;           //!< first tile column, tile columns (a multiple of VEC)
+    size_t positions;      //!< floats per channel in V and M (>= rows * cw, whole kernel tiles)
+    float* V;              //!< [16][cin][positions], transformed input
+    float* M;              //!< [16][cout][positions], the GEMMs' products
+    const float* bias;
+    int activation;
+    // Output: cout planes, outPlaneStride apart, of rows outRowLen apart; even columns first,
+    // odd ones outOddOffset further.
+    float* out;
+    size_t outPlaneStride, outRowLen, outOddOffset;
+};
+
 // One entry per instruction set; run3 (3x3) and run1 (1x1) compute tiles [tileBegin, tileEnd) of
 // tileSize positions for all output channels; mr is the channel blocking of the packed weights.
 struct Kernel
@@ -40,6 +61,9 @@ struct Kernel
     int tileSize;
     void (*run3)(const Problem& p, int tileBegin, int tileEnd);
     void (*run1)(const Problem& p, int tileBegin, int tileEnd);
+    int vec;  //!< floats per vector: Winograd tile rows are padded to a multiple of it
+    void (*winogradInput)(const WinogradChunk& w);
+    void (*winogradOutput)(const WinogradChunk& w);
 };
 
 //! The AVX-512 and AVX2 (+FMA) kernels; run3 == run1 == nullptr where the compiler could not build them.
