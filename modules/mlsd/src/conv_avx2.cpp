@@ -16,13 +16,13 @@ namespace detail {
 namespace fastconv {
 
 #if defined(__AVX2__) && defined(__FMA__)
-static void run3(const Problem& p, int b, int e) { runTiles<8, 4, 3, 9>(p, b, e); }
-static void run1(const Problem& p, int b, int e) { runTiles<8, 4, 3, 1>(p, b, e); }
+static void run3(const Problem& p, int b, int e) { runTiles<8, 6, 2, 9>(p, b, e); }
+static void run1(const Problem& p, int b, int e) { runTiles<8, 6, 2, 1>(p, b, e); }
 static void wgIn(const WinogradChunk& w) { winogradInput<8>(w); }
 static void wgOut(const WinogradChunk& w) { winogradOutput<8>(w); }
-Kernel kernelAvx2() { return Kernel{"AVX2", 4, 8 * 3, run3, run1, 8, wgIn, wgOut}; }
+Kernel kernelAvx2() { return Kernel{"AVX2", 6, 8 * 2, run3, run1, 8, wgIn, wgOut}; }
 #else
-Kernel kernelAvx2() { return Kernel{"AVX2", 4, 8 * 3, nullptr, nullptr, 8, nullptr, nullptr}; }
+Kernel kernelAvx2() { return Kernel{"AVX2", 6, 8 * 2, nullptr, nullptr, 8, nullptr, nullptr}; }
 #endif
 
 }}}} // namespace cv::mlsd::detail::fastconv

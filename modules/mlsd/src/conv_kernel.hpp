@@ -28,7 +28,8 @@ namespace detail {
 namespace fastconv {
 
 // VEC floats per vector, MR output channels x NR vectors of positions per tile: MR * NR
-// accumulators stay in registers (24 of AVX-512's 32, 12 of AVX2's 16). Input channels go in
+// accumulators stay in registers (AVX-512: 8 x 3 = 24 of its 32; AVX2: 6 x 2 = 12 of its 16, as
+// 4 x 3 leaves the compiler no register to spare and runs 5x slower, measured). Input channels go in
 // chunks of p.cinBlock, partial sums kept in the output: one chunk's weights for one channel block
 // (cinBlock * 9 * MR floats, 9 KiB at 32 x 8) and its input rows then stay in L1 while the tile's
 // channel blocks run, instead of all weights (590 KiB for 128 -> 128) streaming through L2 per tile.

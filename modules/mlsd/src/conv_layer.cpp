@@ -20,6 +20,8 @@
 #include <opencv2/dnn/shape_utils.hpp>
 #include <onnx/onnx_pb.h>
 
+#include <cstdlib>
+#include <cstring>
 #include <mutex>
 #include <unordered_map>
 
@@ -35,11 +37,18 @@ fastconv::Kernel bestKernel()
 {
     static const fastconv::Kernel k = [] {
         const fastconv::Kernel avx512 = fastconv::kernelAvx512(), avx2 = fastconv::kernelAvx2();
-        if (avx512.run3 && checkHardwareSupport(CV_CPU_AVX_512F))
+        const fastconv::Kernel none{"none", 0, 0, nullptr, nullptr, 0, nullptr, nullptr};
+        // MLSD_CONV_KERNEL=avx2 or none: a narrower choice than the CPU allows (to test and time
+        // the AVX2 kernel, or the stock layers, on an AVX-512 machine). Never a wider one.
+        const char* env = std::getenv("MLSD_CONV_KERNEL");
+        const std::string force = env ? env : "";
+        if (force == "none")
+            return none;
+        if (avx512.run3 && checkHardwareSupport(CV_CPU_AVX_512F) && force != "avx2")
             return avx512;
         if (avx2.run3 && checkHardwareSupport(CV_CPU_AVX2) && checkHardwareSupport(CV_CPU_FMA3))
             return avx2;
-        return fastconv::Kernel{"none", 0, 0, nullptr, nullptr, 0, nullptr, nullptr};
+        return none;
     }();
     return k;
 }
@@ -84,9 +93,8 @@ public:
         }
         blocks = blocksN;
 
-        // Winograd F(2x2, 3x3) where it pays: no dilation, and enough channels that the GEMMs
-        // outweigh the transforms.
-        winograd = taps == 9 && dilation == 1 && cin >= 16 && cout >= 16 && params.get<int>("mlsd_winograd", 1) != 0;
+        // Winograd F(2x2, 3x3) where it pays (see useWinograd); mlsd_winograd = 0 turns it off.
+        winograd = taps == 9 && dilation == 1 && cin >= 128 && cout >= 128 && params.get<int>("mlsd_winograd", 1) != 0;
         if (winograd)
         {
             // U[xi] = (G g G^T) per (o, c), G = [1 0 0; .5 .5 .5; .5 -.5 .5; 0 0 1], packed per xi as the
@@ -132,7 +140,7 @@ public:
             internals.push_back(dnn::MatShape{1, cout * kernel.tileSize});
             return false;
         }
-        if (winograd)
+        if (useWinograd(inputs[0][2], inputs[0][3]))
         {
             const WinogradGeometry g = winogradGeometry(inputs[0][2], inputs[0][3]);
             internals.assign(1, dnn::MatShape{1, int(size_t(cin) * g.planeStride)});
@@ -156,7 +164,7 @@ public:
         Mat& dst = outputs[0];
         if (taps == 1)
             return forward1x1(src, dst, internals);
-        if (winograd)
+        if (useWinograd(src.size[2], src.size[3]))
             return forwardWinograd(src, dst, internals);
         const int H = src.size[2], W = src.size[3], d = dilation;
         const Geometry g = geometry(H, W);
@@ -334,6 +342,11 @@ public:
             });
         }
     }
+
+    // Its transforms move 4x the input through memory: measured on the 2-core AVX-512 machine,
+    // it wins (1.3x) only for 128 -> 128 channels at 256 x 256 and breaks even at 160 x 160; at
+    // 64 channels it is 1.4x slower than the direct kernel, and at 40 x 40 1.35x.
+    bool useWinograd(int H, int W) const { return winograd && int64(H) * W >= 160 * 160; }
 
     fastconv::Problem problem() const
     {

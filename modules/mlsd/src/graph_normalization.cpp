@@ -513,52 +513,61 @@ private:
         }
     }
 
-    // tf2onnx writes TensorFlow's SAME padding of the stride-2 convolutions as a Pad node (one
-    // row and column, bottom and right) before a Conv; as an explicit layer it copies the whole
-    // tensor (~9% of the tiny model's time). cv::dnn's convolution pads asymmetrically itself.
+    // tf2onnx writes TensorFlow's SAME padding of the stride-2 3x3 convolutions as a Pad node (or
+    // as pads 0, 0, 1, 1 on the stem Conv) that OpenCV's importer runs as a Padding layer copying
+    // the whole tensor: 9% of the tiny model's time. Its importer also takes auto_pad = SAME_UPPER
+    // as TensorFlow's SAME, which for a 3x3 stride-2 kernel on an even size is exactly those pads
+    // (0 before, 1 after), computed by the convolution itself; M-LSD's input sizes are multiples
+    // of 32, so every stride-2 input is even.
     void padIntoConvolution()
     {
-        std::vector<std::string> merged;
+        auto isSameUpper = [&](const onnx::NodeProto& conv, const std::vector<int64_t>& pads) {
+            const onnx::AttributeProto* autoPad = findAttr(conv, "auto_pad");
+            return conv.op_type() == "Conv" && (!autoPad || autoPad->s() == "NOTSET") &&
+                   pads == std::vector<int64_t>{0, 0, 1, 1} &&
+                   intsAttr(conv, "kernel_shape", {}) == std::vector<int64_t>{3, 3} &&
+                   intsAttr(conv, "strides", {1, 1}) == std::vector<int64_t>{2, 2} &&
+                   intsAttr(conv, "dilations", {1, 1}) == std::vector<int64_t>{1, 1};
+        };
+        auto setSameUpper = [](onnx::NodeProto& conv) {
+            for (int k = conv.attribute_size() - 1; k >= 0; k--)
+                if (conv.attribute(k).name() == "pads" || conv.attribute(k).name() == "auto_pad")
+                    conv.mutable_attribute()->DeleteSubrange(k, 1);
+            onnx::AttributeProto* a = conv.add_attribute();
+            a->set_name("auto_pad");
+            a->set_type(onnx::AttributeProto::STRING);
+            a->set_s("SAME_UPPER");
+        };
+        bool merged = false;
         for (auto& n : *g.mutable_node())
         {
+            if (n.op_type() == "Conv")
+            {
+                if (isSameUpper(n, intsAttr(n, "pads", {0, 0, 0, 0})))
+                    setSameUpper(n);
+                continue;
+            }
             if (n.op_type() != "Pad" || n.input_size() != 2 || !isConst(n.input(1)))
                 continue;
             const onnx::AttributeProto* mode = findAttr(n, "mode");
             if (mode && mode->s() != "constant")
                 continue;
-            std::vector<double> pads = tensorValues(*consts[n.input(1)], what);
-            // NCHW: [n, c, h, w] begins then ends; only spatial, non-negative padding merges.
-            if (pads.size() != 8 || pads[0] || pads[1] || pads[4] || pads[5] ||
-                *std::min_element(pads.begin(), pads.end()) < 0 || *std::max_element(pads.begin(), pads.end()) > 64)
+            const std::vector<double> pads = tensorValues(*consts[n.input(1)], what);  // NCHW begins, then ends
+            if (pads.size() != 8)
                 continue;
+            const std::vector<int64_t> spatial = {int64_t(pads[2]), int64_t(pads[3]), int64_t(pads[6]), int64_t(pads[7])};
             std::vector<onnx::NodeProto*> users = consumers(n.output(0));
             bool isOutput = false;
             for (const auto& o : g.output()) isOutput = isOutput || o.name() == n.output(0);
-            if (users.size() != 1 || isOutput || users[0]->op_type() != "Conv" || users[0]->input(0) != n.output(0))
+            if (pads[0] || pads[1] || pads[4] || pads[5] || users.size() != 1 || isOutput ||
+                users[0]->input(0) != n.output(0) || !isSameUpper(*users[0], spatial) ||
+                intsAttr(*users[0], "pads", {0, 0, 0, 0}) != std::vector<int64_t>{0, 0, 0, 0})
                 continue;
-            onnx::NodeProto& conv = *users[0];
-            const onnx::AttributeProto* autoPad = findAttr(conv, "auto_pad");
-            if (autoPad && autoPad->s() != "NOTSET")
-                continue;
-            std::vector<int64_t> cp = intsAttr(conv, "pads", {0, 0, 0, 0});
-            if (cp.size() != 4)
-                continue;
-            cp[0] += int64_t(pads[2]); cp[1] += int64_t(pads[3]); cp[2] += int64_t(pads[6]); cp[3] += int64_t(pads[7]);
-            onnx::AttributeProto* a = nullptr;
-            for (auto& x : *conv.mutable_attribute())
-                if (x.name() == "pads") a = &x;
-            if (!a)
-            {
-                a = conv.add_attribute();
-                a->set_name("pads");
-                a->set_type(onnx::AttributeProto::INTS);
-            }
-            a->clear_ints();
-            for (int64_t v : cp) a->add_ints(v);
-            conv.set_input(0, n.input(0));
-            merged.push_back(n.output(0));
+            setSameUpper(*users[0]);
+            users[0]->set_input(0, n.input(0));
+            merged = true;
         }
-        if (!merged.empty())
+        if (merged)
             prune();
     }
 

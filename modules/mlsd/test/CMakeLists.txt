@@ -11,6 +11,12 @@ target_compile_definitions(opencv_test_mlsd PRIVATE
   MLSD_MODELS_DEFAULT="${MLSD_MODELS_DIR}")
 gtest_discover_tests(opencv_test_mlsd DISCOVERY_TIMEOUT 60)
 
+# The custom convolution's AVX2 kernel too, on a machine that would pick AVX-512 (and the
+# detector and parity tests once more with it); skipped by the tests where the CPU has neither.
+add_test(NAME Mlsd_FastConvolution.avx2_kernel
+         COMMAND opencv_test_mlsd --gtest_filter=*FastConvolution*:*Mlsd_Parity*)
+set_tests_properties(Mlsd_FastConvolution.avx2_kernel PROPERTIES ENVIRONMENT "MLSD_CONV_KERNEL=avx2")
+
 if(TARGET mlsd_detect)
   add_test(NAME Mlsd_Cli.detect_building
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_smoke.sh $<TARGET_FILE:mlsd_detect>

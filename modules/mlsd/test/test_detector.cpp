@@ -187,6 +187,7 @@ TEST(Mlsd_Params, write_then_read_round_trips)
     p.keepAspectRatio = true;
     p.backend = cv::dnn::DNN_BACKEND_OPENCV;
     p.target = cv::dnn::DNN_TARGET_CPU;
+    p.fastConvolution = false;
     FileStorage out(".yml", FileStorage::WRITE | FileStorage::MEMORY);
     out << "params" << "{";
     p.write(out);
@@ -203,6 +204,7 @@ TEST(Mlsd_Params, write_then_read_round_trips)
     EXPECT_TRUE(q.refineEndpoints);
     EXPECT_EQ(q.inputSize, Size(640, 480));
     EXPECT_TRUE(q.keepAspectRatio);
+    EXPECT_FALSE(q.fastConvolution);
     // Absent fields keep their value.
     Params d;
     d.read(FileNode());
@@ -210,6 +212,7 @@ TEST(Mlsd_Params, write_then_read_round_trips)
     EXPECT_EQ(d.scoreThreshold, 0.10f);
     EXPECT_EQ(d.lengthThreshold, 40.f);
     EXPECT_TRUE(d.clipToImage);
+    EXPECT_TRUE(d.fastConvolution);
 }
 
 }} // namespace

@@ -1,0 +1,186 @@
+// This file is part of the mlsd module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+
+// The custom convolution layer (src/conv_layer.cpp) against cv::dnn's own convolution on the same
+// one-layer graphs, and the detector with and without it.
+
+#include "test_precomp.hpp"
+#include "../src/mlsd_stages.hpp"
+
+#include <opencv2/dnn.hpp>
+#include <onnx/onnx_pb.h>
+
+namespace opencv_test { namespace {
+
+struct ConvCase
+{
+    int cin, cout, h, w, k, dilation;
+    std::string activation;  // "", "Relu" or "Clip6"
+};
+
+std::ostream& operator<<(std::ostream& os, const ConvCase& c)
+{
+    return os << c.cin << "->" << c.cout << " " << c.h << "x" << c.w << " k" << c.k << " d" << c.dilation << " " << c.activation;
+}
+
+void addFloatTensor(onnx::GraphProto* g, const std::string& name, const std::vector<int64_t>& dims, RNG& rng, float scale)
+{
+    onnx::TensorProto* t = g->add_initializer();
+    t->set_name(name);
+    t->set_data_type(onnx::TensorProto::FLOAT);
+    int64_t n = 1;
+    for (int64_t d : dims) { t->add_dims(d); n *= d; }
+    for (int64_t i = 0; i < n; i++) t->add_float_data(rng.uniform(-scale, scale));
+}
+
+void addInts(onnx::NodeProto* n, const char* name, std::vector<int64_t> v)
+{
+    onnx::AttributeProto* a = n->add_attribute();
+    a->set_name(name);
+    a->set_type(onnx::AttributeProto::INTS);
+    for (int64_t x : v) a->add_ints(x);
+}
+
+// x -> Conv (stride 1, "same" padding) [-> Relu | Clip(0, 6)] -> y, random weights and bias.
+onnx::ModelProto convModel(const ConvCase& c, int stride = 1, int group = 1)
+{
+    RNG rng(12345);
+    onnx::ModelProto m;
+    m.set_ir_version(7);
+    m.add_opset_import()->set_version(11);
+    onnx::GraphProto* g = m.mutable_graph();
+    g->set_name("conv");
+    auto value = [](onnx::ValueInfoProto* vi, const std::string& name, std::vector<int64_t> dims) {
+        vi->set_name(name);
+        auto* t = vi->mutable_type()->mutable_tensor_type();
+        t->set_elem_type(onnx::TensorProto::FLOAT);
+        for (int64_t d : dims) t->mutable_shape()->add_dim()->set_dim_value(d);
+    };
+    value(g->add_input(), "x", {1, c.cin, c.h, c.w});
+    value(g->add_output(), "y", {1, c.cout, c.h, c.w});
+    addFloatTensor(g, "w", {c.cout, c.cin / group, c.k, c.k}, rng, 1.f / std::sqrt(float(c.cin * c.k * c.k)));
+    addFloatTensor(g, "b", {c.cout}, rng, 0.5f);
+    onnx::NodeProto* n = g->add_node();
+    n->set_op_type("Conv");
+    n->set_name("conv");
+    n->add_input("x");
+    n->add_input("w");
+    n->add_input("b");
+    n->add_output(c.activation.empty() ? "y" : "t");
+    const int64_t pad = c.k == 3 ? c.dilation : 0;
+    addInts(n, "kernel_shape", {c.k, c.k});
+    addInts(n, "strides", {stride, stride});
+    addInts(n, "dilations", {c.dilation, c.dilation});
+    addInts(n, "pads", {pad, pad, pad, pad});
+    if (group != 1)
+    {
+        onnx::AttributeProto* a = n->add_attribute();
+        a->set_name("group");
+        a->set_type(onnx::AttributeProto::INT);
+        a->set_i(group);
+    }
+    if (!c.activation.empty())
+    {
+        onnx::NodeProto* r = g->add_node();
+        r->set_name("act");
+        r->add_input("t");
+        r->add_output("y");
+        r->set_op_type(c.activation == "Relu" ? "Relu" : "Clip");
+        if (c.activation == "Clip6")
+            for (const char* name : {"min", "max"})
+            {
+                onnx::AttributeProto* a = r->add_attribute();
+                a->set_name(name);
+                a->set_type(onnx::AttributeProto::FLOAT);
+                a->set_f(name[1] == 'i' ? 0.f : 6.f);
+            }
+    }
+    return m;
+}
+
+Mat forward(const onnx::ModelProto& m, const Mat& input, std::vector<std::string>* types = nullptr)
+{
+    std::string bytes;
+    m.SerializeToString(&bytes);
+    dnn::Net net = dnn::readNetFromONNX(bytes.data(), bytes.size());
+    net.setInput(input);
+    Mat out = net.forward().clone();
+    if (types)
+        for (const std::string& name : net.getLayerNames())
+            types->push_back(net.getLayer(name)->type);
+    return out;
+}
+
+class Mlsd_FastConvolution : public testing::TestWithParam<ConvCase> {};
+
+TEST_P(Mlsd_FastConvolution, matches_cv_dnn)
+{
+    if (!cv::mlsd::detail::customConvolutionAvailable())
+        GTEST_SKIP() << "this CPU has neither AVX2+FMA nor AVX-512: the stock layers run";
+    const ConvCase c = GetParam();
+    Mat input(std::vector<int>{1, c.cin, c.h, c.w}, CV_32F);
+    const float range = c.activation == "Clip6" ? 30.f : 3.f;  // enough to reach the clip
+    randu(input, -range, range);
+    onnx::ModelProto stock = convModel(c), routed = stock;
+    ASSERT_EQ(cv::mlsd::detail::routeConvolutions(routed), 1);
+    std::vector<std::string> types;
+    const Mat ref = forward(stock, input), got = forward(routed, input, &types);
+    // Routed: one MlsdConv layer with the activation folded in, nothing else.
+    EXPECT_EQ(std::count(types.begin(), types.end(), "MlsdConv"), 1);
+    EXPECT_EQ(std::count(types.begin(), types.end(), "ReLU") + std::count(types.begin(), types.end(), "ReLU6"), 0);
+    ASSERT_EQ(got.size, ref.size);
+    const double maxRef = cv::norm(ref, NORM_INF), diff = cv::norm(ref, got, NORM_INF);
+    EXPECT_LE(diff, 2e-5 * std::max(1.0, maxRef)) << c << ": max |ref| " << maxRef;
+    // And it is not trivially equal: the activation did clip something, or there is none.
+    if (c.activation == "Clip6")
+        EXPECT_EQ(cv::norm(ref, NORM_INF), 6.0);
+}
+
+// Direct 3x3 (plain, dilated, channel counts off the 8-channel blocking, odd sizes), Winograd
+// (128 -> 128 from 160 x 160, also odd), and 1x1 with and without a partial last tile.
+INSTANTIATE_TEST_CASE_P(Layers, Mlsd_FastConvolution, testing::Values(
+    ConvCase{64, 64, 40, 40, 3, 1, "Relu"},
+    ConvCase{20, 13, 17, 23, 3, 1, ""},
+    ConvCase{64, 16, 33, 31, 3, 2, "Relu"},
+    ConvCase{8, 5, 9, 7, 3, 5, "Clip6"},
+    ConvCase{128, 128, 160, 160, 3, 1, "Relu"},
+    ConvCase{128, 136, 161, 163, 3, 1, ""},
+    ConvCase{16, 96, 80, 80, 1, 1, "Clip6"},
+    ConvCase{24, 10, 7, 11, 1, 1, ""}));
+
+TEST(Mlsd_FastConvolution, leaves_other_convolutions_alone)
+{
+    // Stride 2, depthwise, 5x5: cv::dnn's own layer runs them.
+    onnx::ModelProto strided = convModel(ConvCase{16, 16, 32, 32, 3, 1, ""}, 2);
+    onnx::ModelProto depthwise = convModel(ConvCase{16, 16, 32, 32, 3, 1, ""}, 1, 16);
+    onnx::ModelProto k5 = convModel(ConvCase{16, 16, 32, 32, 5, 1, ""});
+    EXPECT_EQ(cv::mlsd::detail::routeConvolutions(strided), 0);
+    EXPECT_EQ(cv::mlsd::detail::routeConvolutions(depthwise), 0);
+    EXPECT_EQ(cv::mlsd::detail::routeConvolutions(k5), 0);
+}
+
+// The whole detector with Params::fastConvolution on and off: the same segments.
+TEST(Mlsd_FastConvolution, detector_gives_the_same_segments_either_way)
+{
+    const Mat img = imread(findDataFile("images/building.jpg"), IMREAD_COLOR);
+    ASSERT_FALSE(img.empty());
+    for (const char* model : {"mlsd_512x512_tiny.onnx", "mlsd_512x512_large.onnx"})
+    {
+        cv::mlsd::LineSegmentDetector::Params on, off;
+        off.fastConvolution = false;
+        Ptr<cv::mlsd::LineSegmentDetector> det = cv::mlsd::createLineSegmentDetector(findModel(model), on);
+        std::vector<Vec4f> a, b;
+        det->detect(img, a);
+        det->setParams(off);  // re-imports the graph without the custom layer
+        det->detect(img, b);
+        ASSERT_EQ(a.size(), b.size()) << model;
+        ASSERT_GT(a.size(), 20u) << model;
+        float worst = 0;
+        for (size_t i = 0; i < a.size(); i++)
+            for (int k = 0; k < 4; k++)
+                worst = std::max(worst, std::abs(a[i][k] - b[i][k]));
+        EXPECT_LE(worst, 0.01f) << model;
+    }
+}
+
+}} // namespace
