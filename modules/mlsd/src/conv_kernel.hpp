@@ -27,6 +27,12 @@ namespace mlsd {
 namespace detail {
 namespace fastconv {
 
+// The vector types, spelled out per width: an attribute that depends on a template parameter
+// would be dropped where the type is passed on as a template argument.
+template <int VEC> struct Vec;
+template <> struct Vec<8> { typedef float type __attribute__((vector_size(32))); };
+template <> struct Vec<16> { typedef float type __attribute__((vector_size(64))); };
+
 // VEC floats per vector, MR output channels x NR vectors of positions per tile: MR * NR
 // accumulators stay in registers (AVX-512: 8 x 3 = 24 of its 32; AVX2: 6 x 2 = 12 of its 16, as
 // 4 x 3 leaves the compiler no register to spare and runs 5x slower, measured). Input channels go in
@@ -36,7 +42,7 @@ namespace fastconv {
 template <int VEC, int MR, int NR, int TAPS>
 void runTiles(const Problem& p, int tileBegin, int tileEnd)
 {
-    typedef float vf __attribute__((vector_size(VEC * sizeof(float))));
+    typedef typename Vec<VEC>::type vf;
     const int tile = VEC * NR;
     const int blocks = (p.cout + MR - 1) / MR;
     const vf zero = {};
@@ -94,62 +100,98 @@ void runTiles(const Problem& p, int tileBegin, int tileEnd)
     }
 }
 
-// Winograd F(2x2, 3x3) transforms (Lavin & Gray, 2016) for the 3x3 layers without dilation: 16
-// products per 2x2 outputs instead of 36, the products being 16 independent GEMMs (one per
-// transformed tap xi, U[xi] (cout x cin) times V[xi] (cin x tiles)) that the 1x1 kernel above
-// runs. Transforms go VEC tiles at a time along a tile row: the padded input is stored with even
-// and odd columns apart (E[k] = padded column 2k, O[k] = 2k + 1), so the 4 columns of tiles
-// tx..tx+VEC-1 are the vectors E[tx..], O[tx..], E[tx+1..], O[tx+1..]; the output rows are
-// written the same way and interleaved when copied out.
+// Winograd F(mxm, 3x3) transforms (Lavin & Gray, 2016), m = 2 or 4, for the 3x3 layers without
+// dilation: (m + 2)^2 products per m x m outputs instead of 9 m^2 (16 for 4 at m = 2, 36 for 16
+// at m = 4), the products being (m + 2)^2 independent GEMMs, U[xi] (cout x cin) times V[xi]
+// (cin x tiles), that the 1x1 kernel above runs. Transforms go VEC tiles at a time along a tile
+// row: the padded input rows are stored split into m phases (P_r[k] = padded column m k + r), so
+// column j of tiles tx..tx+VEC-1 is the vector P_{j % m}[tx + j / m ..]; output rows are
+// written in phases the same way and interleaved when copied out.
 //
-//   B^T = [1 0 -1 0; 0 1 1 0; 0 -1 1 0; 0 1 0 -1],  A^T = [1 1 1 0; 0 1 -1 -1].
+// m = 2: B^T = [1 0 -1 0; 0 1 1 0; 0 -1 1 0; 0 1 0 -1],  A^T = [1 1 1 0; 0 1 -1 -1].
+// m = 4: B^T = [4 0 -5 0 1 0; 0 -4 -4 1 1 0; 0 4 -4 -1 1 0; 0 -2 -1 2 1 0; 0 2 -1 -2 1 0;
+//               0 4 0 -5 0 1],  A^T = [1 1 1 1 1 0; 0 1 -1 2 -2 0; 0 1 1 4 4 0; 0 1 -1 8 -8 1].
+
+template <typename V, int M> struct Winograd;
+
+template <typename V> struct Winograd<V, 2>
+{
+    static void input(const V* d, V* v)  // B^T d
+    {
+        v[0] = d[0] - d[2]; v[1] = d[1] + d[2]; v[2] = d[2] - d[1]; v[3] = d[1] - d[3];
+    }
+    static void output(const V* x, V* y)  // A^T x
+    {
+        y[0] = x[0] + x[1] + x[2]; y[1] = x[1] - x[2] - x[3];
+    }
+};
+
+template <typename V> struct Winograd<V, 4>
+{
+    static void input(const V* d, V* v)
+    {
+        const V four = 4.0f - V{}, five = 5.0f - V{}, two = 2.0f - V{};
+        v[0] = four * d[0] - five * d[2] + d[4];
+        v[1] = d[3] + d[4] - four * (d[1] + d[2]);
+        v[2] = d[4] - d[3] + four * (d[1] - d[2]);
+        v[3] = d[4] - d[2] + two * (d[3] - d[1]);
+        v[4] = d[4] - d[2] - two * (d[3] - d[1]);
+        v[5] = four * d[1] - five * d[3] + d[5];
+    }
+    static void output(const V* x, V* y)
+    {
+        const V a = x[1] + x[2], b = x[1] - x[2], c = x[3] + x[4], e = x[3] - x[4];
+        y[0] = x[0] + a + c;
+        y[1] = b + (2.0f - V{}) * e;
+        y[2] = a + (4.0f - V{}) * c;
+        y[3] = b + (8.0f - V{}) * e + x[5];
+    }
+};
 
 // One chunk, tile rows [ty0, ty0 + rows) x columns [tx0, tx0 + cw): V[xi][c][r * cw + tx] for all
 // input channels.
-template <int VEC>
+template <int VEC, int M>
 void winogradInput(const WinogradChunk& w)
 {
-    typedef float vf __attribute__((vector_size(VEC * sizeof(float))));
+    typedef typename Vec<VEC>::type vf;
+    const int N = M + 2;
     for (int c = 0; c < w.cin; c++)
         for (int r = 0; r < w.rows; r++)
         {
-            const float* base = w.padded + size_t(c) * w.planeStride + size_t(2 * (w.ty0 + r)) * w.rowLen;
+            const float* base = w.padded + size_t(c) * w.planeStride + size_t(M * (w.ty0 + r)) * w.rowLen + w.tx0;
             float* v = w.V + size_t(c) * w.positions + size_t(r) * w.cw;
             for (int tx = 0; tx < w.cw; tx += VEC)
             {
-                vf d[4][4];
-                for (int i = 0; i < 4; i++)
+                vf t[N][N];  // B^T d, column by column
+                for (int j = 0; j < N; j++)
                 {
-                    const float* row = base + size_t(i) * w.rowLen + w.tx0;
-                    std::memcpy(&d[i][0], row + tx, sizeof(vf));
-                    std::memcpy(&d[i][1], row + w.oddOffset + tx, sizeof(vf));
-                    std::memcpy(&d[i][2], row + tx + 1, sizeof(vf));
-                    std::memcpy(&d[i][3], row + w.oddOffset + tx + 1, sizeof(vf));
+                    vf col[N];
+                    const float* p = base + size_t(j % M) * w.phaseOffset + tx + j / M;
+                    for (int i = 0; i < N; i++)
+                        std::memcpy(&col[i], p + size_t(i) * w.rowLen, sizeof(vf));
+                    vf tc[N];
+                    Winograd<vf, M>::input(col, tc);
+                    for (int i = 0; i < N; i++)
+                        t[i][j] = tc[i];
                 }
-                vf t[4][4];
-                for (int j = 0; j < 4; j++)
+                for (int i = 0; i < N; i++)  // (B^T d) B, row by row
                 {
-                    t[0][j] = d[0][j] - d[2][j];
-                    t[1][j] = d[1][j] + d[2][j];
-                    t[2][j] = d[2][j] - d[1][j];
-                    t[3][j] = d[1][j] - d[3][j];
-                }
-                for (int i = 0; i < 4; i++)
-                {
-                    const vf x[4] = {t[i][0] - t[i][2], t[i][1] + t[i][2], t[i][2] - t[i][1], t[i][1] - t[i][3]};
-                    for (int j = 0; j < 4; j++)
-                        std::memcpy(v + size_t(i * 4 + j) * w.cin * w.positions + tx, &x[j], sizeof(vf));
+                    vf x[N];
+                    Winograd<vf, M>::input(t[i], x);
+                    for (int j = 0; j < N; j++)
+                        std::memcpy(v + size_t(i * N + j) * w.cin * w.positions + tx, &x[j], sizeof(vf));
                 }
             }
         }
 }
 
-// M[xi][o][r * cw + tx] -> the 2x2 outputs of those tiles, plus bias and activation, into
-// output rows stored even columns then odd ones (outRowLen apart, odd ones at oddOffset).
-template <int VEC>
+// M[xi][o][r * cw + tx] -> the m x m outputs of those tiles, plus bias and activation, into output
+// rows stored in m phases (outRowLen apart, phases outPhaseOffset apart).
+template <int VEC, int M>
 void winogradOutput(const WinogradChunk& w)
 {
-    typedef float vf __attribute__((vector_size(VEC * sizeof(float))));
+    typedef typename Vec<VEC>::type vf;
+    const int N = M + 2;
     const vf zero = {};
     const vf six = 6.0f - zero;
     for (int o = 0; o < w.cout; o++)
@@ -158,36 +200,33 @@ void winogradOutput(const WinogradChunk& w)
         for (int r = 0; r < w.rows; r++)
         {
             const float* m = w.M + size_t(o) * w.positions + size_t(r) * w.cw;
-            float* out0 = w.out + size_t(o) * w.outPlaneStride + size_t(2 * (w.ty0 + r)) * w.outRowLen + w.tx0;
-            float* out1 = out0 + w.outRowLen;
+            float* out = w.out + size_t(o) * w.outPlaneStride + size_t(M * (w.ty0 + r)) * w.outRowLen + w.tx0;
             for (int tx = 0; tx < w.cw; tx += VEC)
             {
-                vf x[16];
-                for (int k = 0; k < 16; k++)
-                    std::memcpy(&x[k], m + size_t(k) * w.cout * w.positions + tx, sizeof(vf));
-                vf t[2][4];
-                for (int j = 0; j < 4; j++)
+                vf t[M][N];  // A^T x, column by column
+                for (int j = 0; j < N; j++)
                 {
-                    t[0][j] = x[j] + x[4 + j] + x[8 + j];
-                    t[1][j] = x[4 + j] - x[8 + j] - x[12 + j];
+                    vf col[N], tc[M];
+                    for (int i = 0; i < N; i++)
+                        std::memcpy(&col[i], m + size_t(i * N + j) * w.cout * w.positions + tx, sizeof(vf));
+                    Winograd<vf, M>::output(col, tc);
+                    for (int i = 0; i < M; i++)
+                        t[i][j] = tc[i];
                 }
-                vf y[2][2];
-                for (int i = 0; i < 2; i++)
+                for (int i = 0; i < M; i++)  // (A^T x) A, row by row
                 {
-                    y[i][0] = t[i][0] + t[i][1] + t[i][2] + b;
-                    y[i][1] = t[i][1] - t[i][2] - t[i][3] + b;
-                    for (int j = 0; j < 2; j++)
+                    vf y[M];
+                    Winograd<vf, M>::output(t[i], y);
+                    for (int j = 0; j < M; j++)
                     {
+                        vf v = y[j] + b;
                         if (w.activation != ACT_NONE)
-                            y[i][j] = y[i][j] > zero ? y[i][j] : zero;
+                            v = v > zero ? v : zero;
                         if (w.activation == ACT_RELU6)
-                            y[i][j] = y[i][j] < six ? y[i][j] : six;
+                            v = v < six ? v : six;
+                        std::memcpy(out + size_t(i) * w.outRowLen + size_t(j) * w.outPhaseOffset + tx, &v, sizeof(vf));
                     }
                 }
-                std::memcpy(out0 + tx, &y[0][0], sizeof(vf));
-                std::memcpy(out0 + w.outOddOffset + tx, &y[0][1], sizeof(vf));
-                std::memcpy(out1 + tx, &y[1][0], sizeof(vf));
-                std::memcpy(out1 + w.outOddOffset + tx, &y[1][1], sizeof(vf));
             }
         }
     }

@@ -2,12 +2,15 @@
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 
 // A cv::dnn custom layer for the network's dense stride-1 convolutions, 3x3 (plain and dilated)
-// and 1x1, with their ReLU / ReLU6 fused. The 3x3 ones are ~80% of M-LSD's operations; OpenCV 4.6's
-// convolution runs them at ~95 GFLOP/s on a 2-core AVX-512 machine where the FMA peak is ~400:
-// Debian's build of 4.6 dispatches its convolution kernel up to AVX2 only. The kernel here
-// (conv_kernel.hpp) is built for AVX-512 and for AVX2 and picked at run time (412 GFLOP/s on the
-// large model's 128 -> 128 3x3 at 256 x 256 there); on a CPU with neither, or a non-CPU target,
-// the graph keeps its Conv nodes.
+// and 1x1, with their ReLU / ReLU6 fused. The 3x3 ones are ~80% of M-LSD's operations; OpenCV
+// 4.6's convolution runs them at ~95 GFLOP/s on the 2-core AVX-512 development machine, where the
+// FMA peak is ~420: Debian's build of 4.6 dispatches its convolution up to AVX2 only, without
+// Winograd. Here (conv_kernel.hpp):
+//  - a register-blocked direct kernel, built for AVX-512 and for AVX2 and picked at run time
+//    (412 GFLOP/s on the large model's 128 -> 128 3x3 at 256 x 256), that also runs the 1x1 ones;
+//  - Winograd F(4x4, 3x3) (or F(2x2, 3x3)) for the 3x3 layers where it pays (useWinograd), its
+//    products run as GEMMs by the 1x1 kernel.
+// On a CPU with neither instruction set, or a non-CPU target, the graph keeps its Conv nodes.
 //
 // The graph side: routeConvolutions() renames qualifying Conv nodes to MlsdConv (OpenCV's
 // importer hands unknown ops to the layer registered under their name, constant inputs as
@@ -20,6 +23,7 @@
 #include <opencv2/dnn/shape_utils.hpp>
 #include <onnx/onnx_pb.h>
 
+#include <climits>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
@@ -37,7 +41,7 @@ fastconv::Kernel bestKernel()
 {
     static const fastconv::Kernel k = [] {
         const fastconv::Kernel avx512 = fastconv::kernelAvx512(), avx2 = fastconv::kernelAvx2();
-        const fastconv::Kernel none{"none", 0, 0, nullptr, nullptr, 0, nullptr, nullptr};
+        const fastconv::Kernel none{"none", 0, 0, nullptr, nullptr, 0, {nullptr, nullptr}, {nullptr, nullptr}};
         // MLSD_CONV_KERNEL=avx2 or none: a narrower choice than the CPU allows (to test and time
         // the AVX2 kernel, or the stock layers, on an AVX-512 machine). Never a wider one.
         const char* env = std::getenv("MLSD_CONV_KERNEL");
@@ -93,32 +97,35 @@ public:
         }
         blocks = blocksN;
 
-        // Winograd F(2x2, 3x3) where it pays (see useWinograd); mlsd_winograd = 0 turns it off.
-        winograd = taps == 9 && dilation == 1 && cin >= 128 && cout >= 128 && params.get<int>("mlsd_winograd", 1) != 0;
+        // Winograd F(mxm, 3x3) where it pays (see useWinograd); mlsd_winograd = 0 turns it off,
+        // 2 or 4 picks m (default 4).
+        const int wg = params.get<int>("mlsd_winograd", 4);
+        winograd = taps == 9 && dilation == 1 && (wg == 2 || wg == 4) && cin >= 32 && cout >= 32;
         if (winograd)
         {
-            // U[xi] = (G g G^T) per (o, c), G = [1 0 0; .5 .5 .5; .5 -.5 .5; 0 0 1], packed per xi as the
-            // 1x1 kernel reads weights.
-            wgWeights.assign(size_t(16) * blocksN * cin * mr, 0.f);
+            // U[xi] = (G g G^T) per (o, c), packed per xi as the 1x1 kernel reads weights.
+            //   m = 2: G = [1 0 0; 1/2 1/2 1/2; 1/2 -1/2 1/2; 0 0 1]
+            //   m = 4: G = [1/4 0 0; -1/6 -1/6 -1/6; -1/6 1/6 -1/6; 1/24 1/12 1/6; 1/24 -1/12 1/6; 0 0 1]
+            wgM = wg;
+            const int N = wgM + 2;
+            const double g2[4][3] = {{1, 0, 0}, {0.5, 0.5, 0.5}, {0.5, -0.5, 0.5}, {0, 0, 1}};
+            const double g4[6][3] = {{0.25, 0, 0}, {-1.0 / 6, -1.0 / 6, -1.0 / 6}, {-1.0 / 6, 1.0 / 6, -1.0 / 6},
+                                     {1.0 / 24, 1.0 / 12, 1.0 / 6}, {1.0 / 24, -1.0 / 12, 1.0 / 6}, {0, 0, 1}};
+            auto G = [&](int i, int k) { return wgM == 2 ? g2[i][k] : g4[i][k]; };
+            wgWeights.assign(size_t(N * N) * blocksN * cin * mr, 0.f);
             for (int o = 0; o < cout; o++)
                 for (int c = 0; c < cin; c++)
                 {
                     const float* g = w + (size_t(o) * cin + c) * 9;
-                    float gg[4][3];
-                    for (int j = 0; j < 3; j++)
-                    {
-                        gg[0][j] = g[j];
-                        gg[1][j] = 0.5f * (g[j] + g[3 + j] + g[6 + j]);
-                        gg[2][j] = 0.5f * (g[j] - g[3 + j] + g[6 + j]);
-                        gg[3][j] = g[6 + j];
-                    }
-                    for (int i = 0; i < 4; i++)
-                    {
-                        const float u[4] = {gg[i][0], 0.5f * (gg[i][0] + gg[i][1] + gg[i][2]),
-                                            0.5f * (gg[i][0] - gg[i][1] + gg[i][2]), gg[i][2]};
-                        for (int j = 0; j < 4; j++)
-                            wgWeights[((size_t(i * 4 + j) * blocksN + o / mr) * cin + c) * mr + o % mr] = u[j];
-                    }
+                    for (int i = 0; i < N; i++)
+                        for (int j = 0; j < N; j++)
+                        {
+                            double u = 0;
+                            for (int ky = 0; ky < 3; ky++)
+                                for (int kx = 0; kx < 3; kx++)
+                                    u += G(i, ky) * g[ky * 3 + kx] * G(j, kx);
+                            wgWeights[((size_t(i * N + j) * blocksN + o / mr) * cin + c) * mr + o % mr] = float(u);
+                        }
                 }
             zeros.assign(size_t(blocksN) * mr, 0.f);
         }
@@ -133,6 +140,8 @@ public:
             CV_Error(Error::StsBadArg, "mlsd: MlsdConv '" + name + "' expects one NCHW input with " + std::to_string(cin) + " channels");
         outputs.assign(1, inputs[0]);
         outputs[0][1] = cout;
+        if (int64(inputs[0][0]) * std::max(cin, cout) * (inputs[0][2] + 8) * (inputs[0][3] + 8) > int64(INT_MAX) / 4)
+            CV_Error(Error::StsNoMem, "mlsd: MlsdConv '" + name + "': the input is too large for its buffers");
         if (taps == 1)
         {
             // The positions past the last whole tile, run through small zero-padded buffers.
@@ -243,16 +252,18 @@ public:
 
     void forwardWinograd(const Mat& src, Mat& dst, std::vector<Mat>& internals)
     {
-        const int H = src.size[2], W = src.size[3];
+        const int H = src.size[2], W = src.size[3], m = wgM, N = m + 2;
         const WinogradGeometry g = winogradGeometry(H, W);
         float* padded = internals[0].ptr<float>();
         float* outRows = internals[1].ptr<float>();
         const int rowChunks = (g.th + g.rowsPerChunk - 1) / g.rowsPerChunk, colChunks = g.twp / g.cw;
         const int chunks = rowChunks * colChunks;
+        const int variant = m == 2 ? 0 : 1;
         for (int n = 0; n < src.size[0]; n++)
         {
             const float* in = src.ptr<float>(n);
-            // Padded planes (one zero row and column before, up to 2 after), even / odd columns apart.
+            // Padded planes (one zero row and column before, the rest after), in m phases: phase r
+            // of padded row y + 1 holds input columns m k + r - 1.
             parallel_for_(Range(0, cin), [&](const Range& r) {
                 for (int c = r.start; c < r.end; c++)
                 {
@@ -262,15 +273,15 @@ public:
                     std::fill(plane + size_t(H + 1) * g.rowLen, plane + g.planeStride, 0.f);
                     for (int y = 0; y < H; y++)
                     {
-                        // Padded column x + 1: E[k] = input column 2k - 1, O[k] = input column 2k.
-                        float* e = plane + size_t(y + 1) * g.rowLen;
-                        float* o = e + g.oddOffset;
+                        float* row = plane + size_t(y + 1) * g.rowLen;
                         const float* sr = s + size_t(y) * W;
-                        std::fill(e, e + g.rowLen, 0.f);
-                        for (int k = 1; 2 * k - 1 < W; k++)
-                            e[k] = sr[2 * k - 1];
-                        for (int k = 0; 2 * k < W; k++)
-                            o[k] = sr[2 * k];
+                        std::fill(row, row + g.rowLen, 0.f);
+                        for (int ph = 0; ph < m; ph++)
+                        {
+                            float* dp = row + size_t(ph) * g.phaseOffset;
+                            for (int k = ph == 0 ? 1 : 0, x = m * k + ph - 1; x < W; k++, x += m)
+                                dp[k] = sr[x];
+                        }
                     }
                 }
             });
@@ -283,7 +294,7 @@ public:
                     w.padded = padded;
                     w.planeStride = g.planeStride;
                     w.rowLen = g.rowLen;
-                    w.oddOffset = g.oddOffset;
+                    w.phaseOffset = g.phaseOffset;
                     w.cin = cin;
                     w.cout = cout;
                     w.ty0 = (k / colChunks) * g.rowsPerChunk;
@@ -291,62 +302,66 @@ public:
                     w.tx0 = (k % colChunks) * g.cw;
                     w.cw = g.cw;
                     w.positions = g.positions;
-                    const size_t need = size_t(16) * (cin + cout) * g.positions;
+                    const size_t need = size_t(N * N) * (cin + cout) * g.positions;
                     if (buf.size() < need)
                         buf.assign(need, 0.f);
                     w.V = buf.data();
-                    w.M = buf.data() + size_t(16) * cin * g.positions;
+                    w.M = buf.data() + size_t(N * N) * cin * g.positions;
                     w.bias = bias.data();
                     w.activation = activation;
                     w.out = outRows;
                     w.outPlaneStride = g.outPlaneStride;
                     w.outRowLen = g.outRowLen;
-                    w.outOddOffset = g.outOddOffset;
+                    w.outPhaseOffset = g.outPhaseOffset;
                     // Positions past this chunk's tiles are never read back, but stay zero so
                     // that the GEMMs never meet stale denormals or NaNs.
                     const size_t used = size_t(w.rows) * g.cw;
-                    for (size_t i = 0; i < size_t(16) * cin; i++)
+                    for (size_t i = 0; i < size_t(N * N) * cin; i++)
                         std::fill(w.V + i * g.positions + used, w.V + (i + 1) * g.positions, 0.f);
-                    kernel.winogradInput(w);
+                    kernel.winogradInput[variant](w);
                     fastconv::Problem p = problem();
                     p.bias = zeros.data();
                     p.activation = fastconv::ACT_NONE;
                     p.planeStride = p.outStride = g.positions;
-                    for (int xi = 0; xi < 16; xi++)
+                    for (int xi = 0; xi < N * N; xi++)
                     {
                         p.input = w.V + size_t(xi) * cin * g.positions;
                         p.weights = wgWeights.data() + size_t(xi) * blocks * cin * kernel.mr;
                         p.output = w.M + size_t(xi) * cout * g.positions;
                         kernel.run1(p, 0, int(g.positions / kernel.tileSize));
                     }
-                    kernel.winogradOutput(w);
+                    kernel.winogradOutput[variant](w);
                 }
             }, chunks);
-            // Even / odd output columns back into H x W planes.
+            // Output phases back into H x W planes.
             float* out = dst.ptr<float>(n);
             parallel_for_(Range(0, cout), [&](const Range& r) {
                 for (int o = r.start; o < r.end; o++)
                     for (int y = 0; y < H; y++)
                     {
                         const float* e = outRows + size_t(o) * g.outPlaneStride + size_t(y) * g.outRowLen;
-                        const float* od = e + g.outOddOffset;
                         float* d = out + (size_t(o) * H + y) * W;
-                        for (int x = 0; x + 1 < W; x += 2)
+                        for (int ph = 0; ph < m; ph++)
                         {
-                            d[x] = e[x / 2];
-                            d[x + 1] = od[x / 2];
+                            const float* sp = e + size_t(ph) * g.outPhaseOffset;
+                            for (int k = 0, x = ph; x < W; k++, x += m)
+                                d[x] = sp[k];
                         }
-                        if (W & 1)
-                            d[W - 1] = e[W / 2];
                     }
             });
         }
     }
 
-    // Its transforms move 4x the input through memory: measured on the 2-core AVX-512 machine,
-    // it wins (1.3x) only for 128 -> 128 channels at 256 x 256 and breaks even at 160 x 160; at
-    // 64 channels it is 1.4x slower than the direct kernel, and at 40 x 40 1.35x.
-    bool useWinograd(int H, int W) const { return winograd && int64(H) * W >= 160 * 160; }
+    // Measured per layer on the 2-core AVX-512 machine (direct / F(2x2) / F(4x4), ms): 128 -> 128
+    // at 256^2 49.9 / 35.7 / 34.9, at 128^2 12.6 / 11.8 / 7.8, at 40^2 1.32 / 1.74 / 1.13, at 32^2
+    // 0.93 / 0.65 / 1.30; 64 -> 64 at 128^2 3.30 / 3.96 / 2.86, at 80^2 1.37 / 1.34 / 1.86. The
+    // transforms cost per input and output element, the GEMMs save per channel pair: Winograd
+    // needs many channels, or large maps where the direct kernel's tiles lose their cache.
+    bool useWinograd(int H, int W) const
+    {
+        const int64 area = int64(H) * W;
+        return winograd && ((cin >= 128 && cout >= 128 && area >= 40 * 40) || area >= 128 * 128);
+    }
 
     fastconv::Problem problem() const
     {
@@ -387,32 +402,32 @@ private:
     {
         int th, twp;                     // tile rows, tiles per row (a multiple of the vector)
         int rowsPerChunk, cw;            // a chunk: tile rows x tile columns
-        size_t rowLen, oddOffset, planeStride;        // padded input
+        size_t rowLen, phaseOffset, planeStride;      // padded input
         size_t positions;                             // per channel in a chunk, whole kernel tiles
-        size_t outRowLen, outOddOffset, outPlaneStride;
+        size_t outRowLen, outPhaseOffset, outPlaneStride;
     };
 
     WinogradGeometry winogradGeometry(int H, int W) const
     {
         WinogradGeometry g;
-        g.th = (H + 1) / 2;
-        const int tw = (W + 1) / 2;
+        const int m = wgM;
+        g.th = (H + m - 1) / m;
+        const int tw = (W + m - 1) / m;
         // Tiles per row in whole kernel tiles when a row holds more than one (the GEMM's positions
         // are whole kernel tiles anyway), else in whole vectors.
         g.twp = int(roundUp(size_t(tw), size_t(tw > kernel.tileSize ? kernel.tileSize : kernel.vec)));
-        g.oddOffset = roundUp(size_t(g.twp) + 1, 16);  // loads reach E[twp], O[twp]
-        g.rowLen = 2 * g.oddOffset;
-        g.planeStride = size_t(2 * g.th + 2) * g.rowLen;
-        // One kernel tile of positions (48 on AVX-512) a chunk where the row allows, so that a chunk's
-        // transformed input and products (16 x (cin + cout) x 48 floats) stay in L2; measured
-        // against whole tile rows (1.3x faster transforms at 256 x 256).
+        g.phaseOffset = roundUp(size_t(g.twp) + 1, 16);  // loads reach P_r[twp]
+        g.rowLen = size_t(m) * g.phaseOffset;
+        g.planeStride = size_t(m * g.th + 2) * g.rowLen;
+        // One kernel tile of positions (48 on AVX-512) a chunk where the row allows, else whole
+        // rows up to about that.
         const int target = kernel.tileSize;
         g.cw = g.twp >= target && g.twp % target == 0 ? target : g.twp;
         g.rowsPerChunk = g.cw == g.twp ? std::max(1, target / g.twp) : 1;
         g.positions = roundUp(size_t(g.rowsPerChunk) * g.cw, size_t(kernel.tileSize));
-        g.outOddOffset = size_t(g.twp);
-        g.outRowLen = 2 * size_t(g.twp);
-        g.outPlaneStride = size_t(2 * g.th) * g.outRowLen;
+        g.outPhaseOffset = size_t(g.twp);
+        g.outRowLen = size_t(m) * g.twp;
+        g.outPlaneStride = size_t(m * g.th) * g.outRowLen;
         return g;
     }
 
@@ -429,6 +444,7 @@ private:
     fastconv::Kernel kernel;
     int dilation = 1, activation = 0, cin = 0, cout = 0, blocks = 0, taps = 9;
     bool winograd = false;
+    int wgM = 4;
     std::vector<float> packed, bias, wgWeights, zeros;
 };
 

@@ -31,25 +31,25 @@ struct Problem
     int activation;        //!< Activation
 };
 
-// One chunk of tile rows of a Winograd F(2x2, 3x3) convolution (conv_kernel.hpp).
+// One chunk of tile rows of a Winograd F(mxm, 3x3) convolution (conv_kernel.hpp).
 struct WinogradChunk
 {
-    // Input: cin planes, planeStride apart, of padded rows rowLen apart; even columns first,
-    // odd ones oddOffset further.
+    // Input: cin planes, planeStride apart, of padded rows rowLen apart, each row in m phases
+    // phaseOffset apart (phase r holds padded columns r, m + r, 2m + r, ...).
     const float* padded;
-    size_t planeStride, rowLen, oddOffset;
+    size_t planeStride, rowLen, phaseOffset;
     int cin, cout;
     int ty0, rows;         //!< first tile row, tile rows
     int tx0, cw;           //!< first tile column, tile columns (a multiple of VEC)
     size_t positions;      //!< floats per channel in V and M (>= rows * cw, whole kernel tiles)
-    float* V;              //!< [16][cin][positions], transformed input
-    float* M;              //!< [16][cout][positions], the GEMMs' products
+    float* V;              //!< [(m + 2)^2][cin][positions], transformed input
+    float* M;              //!< [(m + 2)^2][cout][positions], the GEMMs' products
     const float* bias;
     int activation;
-    // Output: cout planes, outPlaneStride apart, of rows outRowLen apart; even columns first,
-    // odd ones outOddOffset further.
+    // Output: cout planes, outPlaneStride apart, of rows outRowLen apart in m phases
+    // outPhaseOffset apart.
     float* out;
-    size_t outPlaneStride, outRowLen, outOddOffset;
+    size_t outPlaneStride, outRowLen, outPhaseOffset;
 };
 
 // One entry per instruction set; run3 (3x3) and run1 (1x1) compute tiles [tileBegin, tileEnd) of
@@ -62,8 +62,8 @@ struct Kernel
     void (*run3)(const Problem& p, int tileBegin, int tileEnd);
     void (*run1)(const Problem& p, int tileBegin, int tileEnd);
     int vec;  //!< floats per vector: Winograd tile rows are padded to a multiple of it
-    void (*winogradInput)(const WinogradChunk& w);
-    void (*winogradOutput)(const WinogradChunk& w);
+    void (*winogradInput[2])(const WinogradChunk& w);   //!< [0]: F(2x2, 3x3), [1]: F(4x4, 3x3)
+    void (*winogradOutput[2])(const WinogradChunk& w);
 };
 
 //! The AVX-512 and AVX2 (+FMA) kernels; run3 == run1 == nullptr where the compiler could not build them.
