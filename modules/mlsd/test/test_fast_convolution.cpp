@@ -116,7 +116,7 @@ class Mlsd_FastConvolution : public testing::TestWithParam<ConvCase> {};
 TEST_P(Mlsd_FastConvolution, matches_cv_dnn)
 {
     if (!cv::mlsd::detail::customConvolutionAvailable())
-        GTEST_SKIP() << "this CPU has neither AVX2+FMA nor AVX-512: the stock layers run";
+        MLSD_SKIP("this CPU has neither AVX2+FMA nor AVX-512: the stock layers run");
     const ConvCase c = GetParam();
     Mat input(std::vector<int>{1, c.cin, c.h, c.w}, CV_32F);
     const float range = c.activation == "Clip6" ? 30.f : 3.f;  // enough to reach the clip
@@ -133,7 +133,9 @@ TEST_P(Mlsd_FastConvolution, matches_cv_dnn)
     EXPECT_LE(diff, 2e-5 * std::max(1.0, maxRef)) << c << ": max |ref| " << maxRef;
     // And it is not trivially equal: the activation did clip something, or there is none.
     if (c.activation == "Clip6")
+    {
         EXPECT_EQ(cv::norm(ref, NORM_INF), 6.0);
+    }
 }
 
 // Direct 3x3 (plain, dilated, channel counts off the 8-channel blocking, odd sizes), Winograd

@@ -11,6 +11,8 @@
 // Inside an OpenCV source tree (ocv_add_accuracy_tests defines __OPENCV_TESTS): OpenCV's own
 // test framework, with the GoogleTest it bundles.
 #include "opencv2/ts.hpp"
+// OpenCV's bundled GoogleTest predates GTEST_SKIP; its framework skips by exception.
+#define MLSD_SKIP(msg) throw ::cvtest::SkipTestException(msg)
 #else
 // Standalone: plain GoogleTest, with the namespace OpenCV's tests live in.
 #include <gtest/gtest.h>
@@ -18,6 +20,7 @@ namespace opencv_test {
 using namespace cv;
 using namespace testing;
 }
+#define MLSD_SKIP(msg) GTEST_SKIP() << (msg)
 #endif
 
 #include <string>
