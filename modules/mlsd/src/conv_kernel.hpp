@@ -93,6 +93,12 @@ void runTiles(const Problem& p, int tileBegin, int tileEnd)
                             v = v > zero ? v : zero;
                         if (last && p.activation == ACT_RELU6)
                             v = v < six ? v : six;
+                        if (last && p.residual)
+                        {
+                            vf s;
+                            std::memcpy(&s, p.residual + (size_t(b) * MR + m) * p.outStride + q + n * VEC, sizeof(vf));
+                            v += s;
+                        }
                         std::memcpy(out + m * p.outStride + n * VEC, &v, sizeof(vf));
                     }
             }

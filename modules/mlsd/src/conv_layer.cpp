@@ -69,6 +69,7 @@ public:
             CV_Error(Error::StsNotImplemented, "mlsd: MlsdConv needs AVX2+FMA or AVX-512 (the loader should not have used it)");
         dilation = params.get<int>("mlsd_dilation", 1);
         activation = params.get<int>("mlsd_activation", fastconv::ACT_NONE);
+        residual = params.get<int>("mlsd_residual", 0) != 0;
         if (blobs.empty() || blobs.size() > 2 || blobs[0].dims != 4 || blobs[0].type() != CV_32F ||
             blobs[0].size[2] != blobs[0].size[3] || (blobs[0].size[2] != 3 && blobs[0].size[2] != 1) ||
             dilation < 1 || dilation > 64)
@@ -136,10 +137,13 @@ public:
     bool getMemoryShapes(const std::vector<dnn::MatShape>& inputs, const int /*requiredOutputs*/,
                          std::vector<dnn::MatShape>& outputs, std::vector<dnn::MatShape>& internals) const CV_OVERRIDE
     {
-        if (inputs.size() != 1 || inputs[0].size() != 4 || inputs[0][1] != cin)
-            CV_Error(Error::StsBadArg, "mlsd: MlsdConv '" + name + "' expects one NCHW input with " + std::to_string(cin) + " channels");
+        if (inputs.size() != (residual ? 2u : 1u) || inputs[0].size() != 4 || inputs[0][1] != cin)
+            CV_Error(Error::StsBadArg, "mlsd: MlsdConv '" + name + "' expects one NCHW input with " + std::to_string(cin) +
+                                       " channels" + (residual ? " and a residual" : ""));
         outputs.assign(1, inputs[0]);
         outputs[0][1] = cout;
+        if (residual && inputs[1] != outputs[0])
+            CV_Error(Error::StsBadArg, "mlsd: MlsdConv '" + name + "': the residual input's shape differs from the output's");
         if (int64(inputs[0][0]) * std::max(cin, cout) * (inputs[0][2] + 8) * (inputs[0][3] + 8) > int64(INT_MAX) / 4)
             CV_Error(Error::StsNoMem, "mlsd: MlsdConv '" + name + "': the input is too large for its buffers");
         if (taps == 1)
@@ -171,6 +175,7 @@ public:
         internalsArr.getMatVector(internals);
         const Mat& src = inputs[0];
         Mat& dst = outputs[0];
+        skip = residual ? &inputs[1] : nullptr;
         if (taps == 1)
             return forward1x1(src, dst, internals);
         if (useWinograd(src.size[2], src.size[3]))
@@ -212,12 +217,22 @@ public:
             runParallel(p, tiles, kernel.run3);
             // Flattened positions back to H x W planes, dropping the 2d padding columns.
             float* out = dst.ptr<float>(n);
+            const float* res = skip ? skip->ptr<float>(n) : nullptr;
             parallel_for_(Range(0, cout), [&](const Range& r) {
                 for (int o = r.start; o < r.end; o++)
                     for (int y = 0; y < H; y++)
-                        std::copy(flat + size_t(o) * g.outStride + size_t(y) * g.wp,
-                                  flat + size_t(o) * g.outStride + size_t(y) * g.wp + W,
-                                  out + (size_t(o) * H + y) * W);
+                    {
+                        const float* f = flat + size_t(o) * g.outStride + size_t(y) * g.wp;
+                        float* d = out + (size_t(o) * H + y) * W;
+                        if (res)
+                        {
+                            const float* s = res + (size_t(o) * H + y) * W;
+                            for (int x = 0; x < W; x++)
+                                d[x] = f[x] + s[x];
+                        }
+                        else
+                            std::copy(f, f + W, d);
+                    }
             });
         }
     }
@@ -232,6 +247,7 @@ public:
             // Whole tiles straight from the input planes into the output planes.
             p.input = src.ptr<float>(n);
             p.output = dst.ptr<float>(n);
+            p.residual = skip ? skip->ptr<float>(n) : nullptr;
             runParallel(p, full, kernel.run1);
             if (rem == 0)
                 continue;
@@ -244,9 +260,16 @@ public:
             t.input = tailIn;
             t.output = tailOut;
             t.planeStride = t.outStride = size_t(T);
+            t.residual = nullptr;
             kernel.run1(t, 0, 1);
             for (int o = 0; o < cout; o++)
-                std::copy(tailOut + size_t(o) * T, tailOut + size_t(o) * T + rem, p.output + size_t(o) * HW + size_t(full) * T);
+            {
+                float* d = p.output + size_t(o) * HW + size_t(full) * T;
+                std::copy(tailOut + size_t(o) * T, tailOut + size_t(o) * T + rem, d);
+                if (p.residual)
+                    for (int i = 0; i < rem; i++)
+                        d[i] += p.residual[size_t(o) * HW + size_t(full) * T + i];
+            }
         }
     }
 
@@ -333,8 +356,9 @@ public:
                     kernel.winogradOutput[variant](w);
                 }
             }, chunks);
-            // Output phases back into H x W planes.
+            // Output phases back into H x W planes (plus the residual).
             float* out = dst.ptr<float>(n);
+            const float* res = skip ? skip->ptr<float>(n) : nullptr;
             parallel_for_(Range(0, cout), [&](const Range& r) {
                 for (int o = r.start; o < r.end; o++)
                     for (int y = 0; y < H; y++)
@@ -346,6 +370,12 @@ public:
                             const float* sp = e + size_t(ph) * g.outPhaseOffset;
                             for (int k = 0, x = ph; x < W; k++, x += m)
                                 d[x] = sp[k];
+                        }
+                        if (res)
+                        {
+                            const float* s = res + (size_t(o) * H + y) * W;
+                            for (int x = 0; x < W; x++)
+                                d[x] += s[x];
                         }
                     }
             });
@@ -443,8 +473,9 @@ private:
 
     fastconv::Kernel kernel;
     int dilation = 1, activation = 0, cin = 0, cout = 0, blocks = 0, taps = 9;
-    bool winograd = false;
+    bool winograd = false, residual = false;
     int wgM = 4;
+    const Mat* skip = nullptr;  // the residual input of the forward() under way
     std::vector<float> packed, bias, wgWeights, zeros;
 };
 
@@ -564,6 +595,50 @@ int routeConvolutions(onnx::ModelProto& model)
     std::sort(dropped.begin(), dropped.end());
     for (int j = int(dropped.size()) - 1; j >= 0; j--)
         g.mutable_node()->DeleteSubrange(dropped[j], 1);
+
+    // Residual Adds (the encoder's inverted residuals, the decoder's block B) of a routed
+    // convolution's output, used by nothing else, and a tensor computed before that convolution:
+    // the layer adds it as it writes its output, one pass over memory less than an Eltwise layer.
+    std::unordered_map<std::string, int> producer;
+    for (int i = 0; i < g.node_size(); i++)
+        for (const auto& o : g.node(i).output())
+            producer[o] = i;
+    uses.clear();
+    for (const auto& n : g.node())
+        for (const auto& in : n.input())
+            uses[in]++;
+    for (const auto& o : g.output())
+        uses[o.name()] += 2;
+    std::vector<int> adds;
+    for (int i = 0; i < g.node_size(); i++)
+    {
+        const onnx::NodeProto& add = g.node(i);
+        if (add.op_type() != "Add" || add.input_size() != 2 || add.input(0) == add.input(1))
+            continue;
+        for (int k = 0; k < 2; k++)
+        {
+            const std::string& mine = add.input(k);
+            const std::string& other = add.input(1 - k);
+            if (!producer.count(mine) || uses[mine] != 1 || inits.count(other))
+                continue;
+            onnx::NodeProto& conv = *g.mutable_node(producer[mine]);
+            bool fused = false;
+            for (const auto& a : conv.attribute())
+                fused = fused || a.name() == "mlsd_residual";
+            // The other operand must exist when the convolution runs: a graph input, or made by
+            // an earlier node (the importer builds layers in node order).
+            const bool before = !producer.count(other) || producer[other] < producer[mine];
+            if (conv.op_type() != kLayerType || fused || !before)
+                continue;
+            conv.add_input(other);
+            *conv.add_attribute() = intAttr("mlsd_residual", 1);
+            conv.set_output(0, add.output(0));
+            adds.push_back(i);
+            break;
+        }
+    }
+    for (int j = int(adds.size()) - 1; j >= 0; j--)
+        g.mutable_node()->DeleteSubrange(adds[j], 1);
     return routed;
 }
 

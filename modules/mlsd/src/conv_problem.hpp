@@ -29,6 +29,7 @@ struct Problem
     float* output;         //!< cout planes of flattened positions, outStride floats apart
     size_t outStride;
     int activation;        //!< Activation
+    const float* residual; //!< added after the activation, laid out as output; or nullptr
 };
 
 // One chunk of tile rows of a Winograd F(mxm, 3x3) convolution (conv_kernel.hpp).

@@ -16,11 +16,13 @@ struct ConvCase
 {
     int cin, cout, h, w, k, dilation;
     std::string activation;  // "", "Relu" or "Clip6"
+    bool residual;           // then y = Add(activation(conv(x)), x), cin == cout (false when left out)
 };
 
 std::ostream& operator<<(std::ostream& os, const ConvCase& c)
 {
-    return os << c.cin << "->" << c.cout << " " << c.h << "x" << c.w << " k" << c.k << " d" << c.dilation << " " << c.activation;
+    return os << c.cin << "->" << c.cout << " " << c.h << "x" << c.w << " k" << c.k << " d" << c.dilation << " " << c.activation
+              << (c.residual ? " +x" : "");
 }
 
 void addFloatTensor(onnx::GraphProto* g, const std::string& name, const std::vector<int64_t>& dims, RNG& rng, float scale)
@@ -66,7 +68,8 @@ onnx::ModelProto convModel(const ConvCase& c, int stride = 1, int group = 1)
     n->add_input("x");
     n->add_input("w");
     n->add_input("b");
-    n->add_output(c.activation.empty() ? "y" : "t");
+    const std::string convOut = c.activation.empty() ? (c.residual ? "u" : "y") : "t";
+    n->add_output(convOut);
     const int64_t pad = c.k == 3 ? c.dilation : 0;
     addInts(n, "kernel_shape", {c.k, c.k});
     addInts(n, "strides", {stride, stride});
@@ -84,7 +87,7 @@ onnx::ModelProto convModel(const ConvCase& c, int stride = 1, int group = 1)
         onnx::NodeProto* r = g->add_node();
         r->set_name("act");
         r->add_input("t");
-        r->add_output("y");
+        r->add_output(c.residual ? "u" : "y");
         r->set_op_type(c.activation == "Relu" ? "Relu" : "Clip");
         if (c.activation == "Clip6")
             for (const char* name : {"min", "max"})
@@ -94,6 +97,15 @@ onnx::ModelProto convModel(const ConvCase& c, int stride = 1, int group = 1)
                 a->set_type(onnx::AttributeProto::FLOAT);
                 a->set_f(name[1] == 'i' ? 0.f : 6.f);
             }
+    }
+    if (c.residual)
+    {
+        onnx::NodeProto* a = g->add_node();
+        a->set_name("add");
+        a->set_op_type("Add");
+        a->add_input("u");
+        a->add_input("x");
+        a->add_output("y");
     }
     return m;
 }
@@ -128,6 +140,7 @@ TEST_P(Mlsd_FastConvolution, matches_cv_dnn)
     // Routed: one MlsdConv layer with the activation folded in, nothing else.
     EXPECT_EQ(std::count(types.begin(), types.end(), "MlsdConv"), 1);
     EXPECT_EQ(std::count(types.begin(), types.end(), "ReLU") + std::count(types.begin(), types.end(), "ReLU6"), 0);
+    EXPECT_EQ(std::count(types.begin(), types.end(), "Eltwise") + std::count(types.begin(), types.end(), "NaryEltwise"), 0);
     ASSERT_EQ(got.size, ref.size);
     const double maxRef = cv::norm(ref, NORM_INF), diff = cv::norm(ref, got, NORM_INF);
     EXPECT_LE(diff, 2e-5 * std::max(1.0, maxRef)) << c << ": max |ref| " << maxRef;
@@ -139,7 +152,8 @@ TEST_P(Mlsd_FastConvolution, matches_cv_dnn)
 }
 
 // Direct 3x3 (plain, dilated, channel counts off the 8-channel blocking, odd sizes), Winograd
-// (128 -> 128 from 160 x 160, also odd), and 1x1 with and without a partial last tile.
+// (128 -> 128 from 160 x 160, also odd), 1x1 with and without a partial last tile, and each
+// path with a residual Add fused.
 INSTANTIATE_TEST_CASE_P(Layers, Mlsd_FastConvolution, testing::Values(
     ConvCase{64, 64, 40, 40, 3, 1, "Relu"},
     ConvCase{20, 13, 17, 23, 3, 1, ""},
@@ -148,7 +162,10 @@ INSTANTIATE_TEST_CASE_P(Layers, Mlsd_FastConvolution, testing::Values(
     ConvCase{128, 128, 160, 160, 3, 1, "Relu"},
     ConvCase{128, 136, 161, 163, 3, 1, ""},
     ConvCase{16, 96, 80, 80, 1, 1, "Clip6"},
-    ConvCase{24, 10, 7, 11, 1, 1, ""}));
+    ConvCase{24, 10, 7, 11, 1, 1, ""},
+    ConvCase{64, 64, 33, 35, 3, 1, "Relu", true},
+    ConvCase{128, 128, 162, 160, 3, 1, "Relu", true},
+    ConvCase{24, 24, 13, 9, 1, 1, "", true}));
 
 TEST(Mlsd_FastConvolution, leaves_other_convolutions_alone)
 {
