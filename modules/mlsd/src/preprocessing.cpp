@@ -25,7 +25,7 @@ void makeInputBlob(InputArray _image, Size inputSize, int channels, Mat& blob)
                                    "of 8U, 16U, 32F or 64F");
     CV_Assert(channels == 3 || channels == 4);
 
-    Mat image = _image.getMat();
+    Mat image = _image.getMat(), rgb, resized;
     // The network was trained on 8-bit images: other depths are brought to 8 bits first, so that
     // every type goes through the same (official) resize. 16U spans 0..65535, floats 0..1.
     if (depth != CV_8U)
@@ -36,23 +36,21 @@ void makeInputBlob(InputArray _image, Size inputSize, int channels, Mat& blob)
         image.convertTo(u8, CV_8U, depth == CV_16U ? 1.0 / 257.0 : 255.0);
         image = u8;
     }
-    // Resized first, in the image's own channel order: INTER_AREA treats channels apart, so this
-    // is the official "BGR -> RGB, then resize" at a fraction of the cost (the colour conversion
-    // of a full-size image was ~0.4 ms of the 1.3 ms pre-processing on building.jpg).
-    Mat resized;
-    resize(image, resized, inputSize, 0, 0, INTER_AREA);
+    // Gray is replicated, BGRA loses its alpha: each gives what its BGR equivalent gives.
+    static const int codes[] = {-1, COLOR_GRAY2RGB, -1, COLOR_BGR2RGB, COLOR_BGRA2RGB};
+    cvtColor(image, rgb, codes[image.channels()]);
+    resize(rgb, resized, inputSize, 0, 0, INTER_AREA);
 
     const int H = inputSize.height, W = inputSize.width;
     blob.create(4, std::vector<int>{1, channels, H, W}.data(), CV_32F);
+    std::vector<Mat> planes(3);
+    for (int c = 0; c < 3; c++)
+        planes[c] = Mat(H, W, CV_32F, blob.ptr<float>(0, c));
+    // split + convert straight into the blob's planes (their data is the blob's).
     std::vector<Mat> u8;
     split(resized, u8);
-    // Gray is replicated, BGRA loses its alpha: each gives what its BGR equivalent gives. Planes
-    // are written R, G, B straight into the blob (the Mats share its data).
     for (int c = 0; c < 3; c++)
-    {
-        Mat plane(H, W, CV_32F, blob.ptr<float>(0, c));
-        u8[u8.size() == 1 ? 0 : 2 - c].convertTo(plane, CV_32F);
-    }
+        u8[c].convertTo(planes[c], CV_32F);
     if (channels == 4)
         Mat(H, W, CV_32F, blob.ptr<float>(0, 3)).setTo(Scalar::all(1.0));
 }

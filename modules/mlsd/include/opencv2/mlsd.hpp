@@ -99,12 +99,14 @@ public:
             cv::dnn::DNN_TARGET_CPU). */
         CV_PROP_RW int target;
 
-        /** Run the network's dense 3x3 convolutions (~80% of its operations) through this
-            module's own kernel, a cv::dnn custom layer built for AVX-512 and AVX2 and picked at
-            run time, instead of cv::dnn's convolution (default true). It is used only with the
-            OpenCV backend on the CPU target and on a CPU with AVX2+FMA or AVX-512; elsewhere the
-            stock layers run whatever this says. The results agree to float rounding (see
-            doc/performance.md). */
+        /** Run the network's dense convolutions (3x3 and 1x1, ~90% of its operations) through
+            this module's own cv::dnn layer, with kernels built for AVX-512 and AVX2 and picked at
+            run time and Winograd F(4x4, 3x3) where it pays, instead of cv::dnn's convolution
+            (default true; 2.3-3.6x faster network on the development machine). It is used only
+            with the OpenCV backend on the CPU target and on a CPU with AVX2+FMA or AVX-512;
+            elsewhere the stock layers run whatever this says. The maps agree with cv::dnn's to
+            ~1e-5 of their range, the segments to 0.01 px (see doc/performance.md). Changing it
+            (or backend / target so that the choice changes) in setParams() re-imports the model. */
         CV_PROP_RW bool fastConvolution;
 
         /** @brief The evaluation preset: top-K 1000, score > 0, no length threshold, no clipping.
