@@ -63,12 +63,14 @@ void BM_Preprocess(benchmark::State& state)
     state.SetLabel(std::to_string(S) + "x" + std::to_string(S));
 }
 
-// A loaded network with its input blob, for the benchmarks of the parts.
+// A loaded network with its input blob, for the benchmarks of the parts: as detect() runs it
+// (the module's convolution layer where the CPU allows), or with cv::dnn's layers only.
 struct Loaded
 {
-    explicit Loaded(int model)
+    explicit Loaded(int model, bool stock = false)
     {
-        net = cv::mlsd::detail::loadModel(modelPath(model), info);
+        const bool custom = !stock && cv::mlsd::detail::useCustomConvolution(cv::mlsd::LineSegmentDetector::Params());
+        net = cv::mlsd::detail::loadModel(modelPath(model), info, custom);
         cv::mlsd::detail::makeInputBlob(image(), info.inputSize, info.inputChannels, blob);
     }
     cv::Mat forward()
@@ -85,6 +87,16 @@ void BM_Network(benchmark::State& state)
 {
     cv::setNumThreads(int(state.range(1)));
     Loaded m(int(state.range(0)));
+    m.forward();
+    for (auto _ : state)
+        benchmark::DoNotOptimize(m.forward());
+    state.SetLabel(kModels[state.range(0)]);
+}
+
+void BM_NetworkStock(benchmark::State& state)
+{
+    cv::setNumThreads(int(state.range(1)));
+    Loaded m(int(state.range(0)), true);
     m.forward();
     for (auto _ : state)
         benchmark::DoNotOptimize(m.forward());
@@ -114,6 +126,7 @@ void allModels(benchmark::internal::Benchmark* b)
 
 BENCHMARK(BM_Detect)->Apply(allModels);
 BENCHMARK(BM_Network)->Apply(allModels);
+BENCHMARK(BM_NetworkStock)->Apply(allModels);
 BENCHMARK(BM_Preprocess)->Args({0, 1})->Args({0, 2})->Args({2, 1})->Args({2, 2})->ArgNames({"model", "threads"})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Decode)->Args({0, 1})->Args({2, 1})->ArgNames({"model", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime();

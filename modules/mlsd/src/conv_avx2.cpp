@@ -6,7 +6,7 @@
 
 #include "conv_problem.hpp"
 
-#if defined(__AVX2__) && defined(__FMA__)
+#if defined(__GNUC__) && defined(__AVX2__) && defined(__FMA__)  // GCC or Clang: vector extensions
 #include "conv_kernel.hpp"
 #endif
 
@@ -15,7 +15,7 @@ namespace mlsd {
 namespace detail {
 namespace fastconv {
 
-#if defined(__AVX2__) && defined(__FMA__)
+#if defined(__GNUC__) && defined(__AVX2__) && defined(__FMA__)  // GCC or Clang: vector extensions
 static void run3(const Problem& p, int b, int e) { runTiles<8, 6, 2, 9>(p, b, e); }
 static void run1(const Problem& p, int b, int e) { runTiles<8, 6, 2, 1>(p, b, e); }
 static void wgIn2(const WinogradChunk& w) { winogradInput<8, 2>(w); }

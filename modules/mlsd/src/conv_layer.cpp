@@ -175,11 +175,11 @@ public:
         internalsArr.getMatVector(internals);
         const Mat& src = inputs[0];
         Mat& dst = outputs[0];
-        skip = residual ? &inputs[1] : nullptr;
+        const Mat* skip = residual ? &inputs[1] : nullptr;
         if (taps == 1)
-            return forward1x1(src, dst, internals);
+            return forward1x1(src, skip, dst, internals);
         if (useWinograd(src.size[2], src.size[3]))
-            return forwardWinograd(src, dst, internals);
+            return forwardWinograd(src, skip, dst, internals);
         const int H = src.size[2], W = src.size[3], d = dilation;
         const Geometry g = geometry(H, W);
         float* padded = internals[0].ptr<float>();
@@ -237,7 +237,7 @@ public:
         }
     }
 
-    void forward1x1(const Mat& src, Mat& dst, std::vector<Mat>& internals)
+    void forward1x1(const Mat& src, const Mat* skip, Mat& dst, std::vector<Mat>& internals)
     {
         const int HW = src.size[2] * src.size[3], T = kernel.tileSize, full = HW / T, rem = HW - full * T;
         fastconv::Problem p = problem();
@@ -273,7 +273,7 @@ public:
         }
     }
 
-    void forwardWinograd(const Mat& src, Mat& dst, std::vector<Mat>& internals)
+    void forwardWinograd(const Mat& src, const Mat* skip, Mat& dst, std::vector<Mat>& internals)
     {
         const int H = src.size[2], W = src.size[3], m = wgM, N = m + 2;
         const WinogradGeometry g = winogradGeometry(H, W);
@@ -475,7 +475,6 @@ private:
     int dilation = 1, activation = 0, cin = 0, cout = 0, blocks = 0, taps = 9;
     bool winograd = false, residual = false;
     int wgM = 4;
-    const Mat* skip = nullptr;  // the residual input of the forward() under way
     std::vector<float> packed, bias, wgWeights, zeros;
 };
 
