@@ -35,10 +35,10 @@ template <> struct Vec<16> { typedef float type __attribute__((vector_size(64)))
 
 // VEC floats per vector, MR output channels x NR vectors of positions per tile: MR * NR
 // accumulators stay in registers (AVX-512: 8 x 3 = 24 of its 32; AVX2: 6 x 2 = 12 of its 16, as
-// 4 x 3 leaves the compiler no register to spare and runs 5x slower, measured). Input channels go in
-// chunks of p.cinBlock, partial sums kept in the output: one chunk's weights for one channel block
-// (cinBlock * 9 * MR floats, 9 KiB at 32 x 8) and its input rows then stay in L1 while the tile's
-// channel blocks run, instead of all weights (590 KiB for 128 -> 128) streaming through L2 per tile.
+// 4 x 3 leaves the compiler no register to spare and runs 5x slower, measured). Input channels may
+// go in chunks of p.cinBlock, partial sums kept in the output, to keep a chunk's weights in L1;
+// the layer passes all channels at once, as chunks of 16 or 32 measured 5-10% slower on the
+// development machine (its 1 MiB L2 holds a 128-channel tile's inputs and weights).
 template <int VEC, int MR, int NR, int TAPS>
 void runTiles(const Problem& p, int tileBegin, int tileEnd)
 {
