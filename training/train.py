@@ -197,7 +197,7 @@ def evaluate_synthetic(model, seed, n=16, size=128):
     return evaluate(model, SyntheticSource(n, size, seed=seed), size, next(model.parameters()).device)
 
 
-def _step(model, opt, samples, size, flags, device):
+def _step(model, opt, samples, flags, device):
     x, t, masks, gts = samples
     x, t = x.to(device, non_blocking=True), t.to(device, non_blocking=True)
     masks = {k: v.to(device) for k, v in masks.items()}
@@ -224,7 +224,7 @@ def train(model, steps, batch_size, size, lr, ablation="M4", seed=0, log=print, 
         if freeze_bn:
             freeze_batchnorm(model)
         samples = batch([scene(rng, size) for _ in range(batch_size)], size, sol=flags["sol"], mu_ratio=sol_mu_ratio)
-        loss, parts = _step(model, opt, samples, size, flags, device)
+        loss, parts = _step(model, opt, samples, flags, device)
         history.append(loss)
         if step % max(1, steps // 10) == 0 or step == steps - 1:
             log("step %4d/%d  loss %.4f  (%s)" % (step + 1, steps, loss,
@@ -300,7 +300,7 @@ def fit(cfg, resume=None, log=print):
                                cfg["cosine_start"] * per_epoch)
             for g in opt.param_groups:
                 g["lr"] = lr
-            loss, _ = _step(model, opt, b, size, flags, device)
+            loss, _ = _step(model, opt, b, flags, device)
             if not math.isfinite(loss):
                 raise FloatingPointError("loss is %s at epoch %d step %d" % (loss, epoch + 1, i + 1))
             losses.append(loss)

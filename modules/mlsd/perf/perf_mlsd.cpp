@@ -83,25 +83,18 @@ struct Loaded
     cv::Mat blob;
 };
 
-void BM_Network(benchmark::State& state)
+void runNetwork(benchmark::State& state, bool stock)
 {
     cv::setNumThreads(int(state.range(1)));
-    Loaded m(int(state.range(0)));
+    Loaded m(int(state.range(0)), stock);
     m.forward();
     for (auto _ : state)
         benchmark::DoNotOptimize(m.forward());
     state.SetLabel(kModels[state.range(0)]);
 }
 
-void BM_NetworkStock(benchmark::State& state)
-{
-    cv::setNumThreads(int(state.range(1)));
-    Loaded m(int(state.range(0)), true);
-    m.forward();
-    for (auto _ : state)
-        benchmark::DoNotOptimize(m.forward());
-    state.SetLabel(kModels[state.range(0)]);
-}
+void BM_Network(benchmark::State& state) { runNetwork(state, false); }
+void BM_NetworkStock(benchmark::State& state) { runNetwork(state, true); }
 
 void BM_Decode(benchmark::State& state)
 {

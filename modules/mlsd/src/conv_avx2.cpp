@@ -18,13 +18,11 @@ namespace fastconv {
 #if defined(__GNUC__) && defined(__AVX2__) && defined(__FMA__)  // GCC or Clang: vector extensions
 static void run3(const Problem& p, int b, int e) { runTiles<8, 6, 2, 9>(p, b, e); }
 static void run1(const Problem& p, int b, int e) { runTiles<8, 6, 2, 1>(p, b, e); }
-static void wgIn2(const WinogradChunk& w) { winogradInput<8, 2>(w); }
-static void wgIn4(const WinogradChunk& w) { winogradInput<8, 4>(w); }
-static void wgOut2(const WinogradChunk& w) { winogradOutput<8, 2>(w); }
-static void wgOut4(const WinogradChunk& w) { winogradOutput<8, 4>(w); }
-Kernel kernelAvx2() { return Kernel{"AVX2", 6, 8 * 2, run3, run1, 8, {wgIn2, wgIn4}, {wgOut2, wgOut4}}; }
+static void wgIn(const WinogradChunk& w) { winogradInput<8, kWinogradM>(w); }
+static void wgOut(const WinogradChunk& w) { winogradOutput<8, kWinogradM>(w); }
+Kernel kernelAvx2() { return Kernel{"AVX2", 6, 8 * 2, run3, run1, 8, wgIn, wgOut}; }
 #else
-Kernel kernelAvx2() { return Kernel{"AVX2", 6, 8 * 2, nullptr, nullptr, 8, {nullptr, nullptr}, {nullptr, nullptr}}; }
+Kernel kernelAvx2() { return Kernel{"AVX2", 6, 8 * 2, nullptr, nullptr, 8, nullptr, nullptr}; }
 #endif
 
 }}}} // namespace cv::mlsd::detail::fastconv

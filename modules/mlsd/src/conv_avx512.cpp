@@ -18,13 +18,11 @@ namespace fastconv {
 #if defined(__GNUC__) && defined(__AVX512F__) && defined(__FMA__)  // GCC or Clang: vector extensions
 static void run3(const Problem& p, int b, int e) { runTiles<16, 8, 3, 9>(p, b, e); }
 static void run1(const Problem& p, int b, int e) { runTiles<16, 8, 3, 1>(p, b, e); }
-static void wgIn2(const WinogradChunk& w) { winogradInput<16, 2>(w); }
-static void wgIn4(const WinogradChunk& w) { winogradInput<16, 4>(w); }
-static void wgOut2(const WinogradChunk& w) { winogradOutput<16, 2>(w); }
-static void wgOut4(const WinogradChunk& w) { winogradOutput<16, 4>(w); }
-Kernel kernelAvx512() { return Kernel{"AVX-512", 8, 16 * 3, run3, run1, 16, {wgIn2, wgIn4}, {wgOut2, wgOut4}}; }
+static void wgIn(const WinogradChunk& w) { winogradInput<16, kWinogradM>(w); }
+static void wgOut(const WinogradChunk& w) { winogradOutput<16, kWinogradM>(w); }
+Kernel kernelAvx512() { return Kernel{"AVX-512", 8, 16 * 3, run3, run1, 16, wgIn, wgOut}; }
 #else
-Kernel kernelAvx512() { return Kernel{"AVX-512", 8, 16 * 3, nullptr, nullptr, 16, {nullptr, nullptr}, {nullptr, nullptr}}; }
+Kernel kernelAvx512() { return Kernel{"AVX-512", 8, 16 * 3, nullptr, nullptr, 16, nullptr, nullptr}; }
 #endif
 
 }}}} // namespace cv::mlsd::detail::fastconv

@@ -35,10 +35,10 @@ template <> struct Vec<16> { typedef float type __attribute__((vector_size(64)))
 
 // VEC floats per vector, MR output channels x NR vectors of positions per tile: MR * NR
 // accumulators stay in registers (AVX-512: 8 x 3 = 24 of its 32; AVX2: 6 x 2 = 12 of its 16, as
-// 4 x 3 leaves the compiler no register to spare and runs 5x slower, measured). Input channels may
-// go in chunks of p.cinBlock, partial sums kept in the output, to keep a chunk's weights in L1;
-// the layer passes all channels at once, as chunks of 16 or 32 measured 5-10% slower on the
-// development machine (its 1 MiB L2 holds a 128-channel tile's inputs and weights).
+// 4 x 3 leaves the compiler no register to spare and runs 5x slower, measured). All input
+// channels go through the accumulators in one pass: chunking them (16 or 32 at a time, partial
+// sums kept in the output) measured 5-10% slower on the development machine, whose 1 MiB L2
+// holds a 128-channel tile's inputs and weights.
 template <int VEC, int MR, int NR, int TAPS>
 void runTiles(const Problem& p, int tileBegin, int tileEnd)
 {
@@ -50,87 +50,66 @@ void runTiles(const Problem& p, int tileBegin, int tileEnd)
     for (int t = tileBegin; t < tileEnd; t++)
     {
         const size_t q = size_t(t) * tile;
-        for (int c0 = 0; c0 < p.cin; c0 += p.cinBlock)
+        for (int b = 0; b < blocks; b++)
         {
-            const int c1 = c0 + p.cinBlock < p.cin ? c0 + p.cinBlock : p.cin;
-            const bool first = c0 == 0, last = c1 == p.cin;
-            for (int b = 0; b < blocks; b++)
+            vf acc[MR][NR];
+            for (int m = 0; m < MR; m++)
+                for (int n = 0; n < NR; n++)
+                    acc[m][n] = p.bias[b * MR + m] - zero;
+            const float* w = p.weights + size_t(b) * p.cin * TAPS * MR;
+            const float* in = p.input + q;
+            for (int c = 0; c < p.cin; c++, in += p.planeStride, w += TAPS * MR)
             {
-                float* out = p.output + size_t(b) * MR * p.outStride + q;
-                vf acc[MR][NR];
-                for (int m = 0; m < MR; m++)
-                    for (int n = 0; n < NR; n++)
-                    {
-                        if (first)
-                            acc[m][n] = p.bias[b * MR + m] - zero;
-                        else
-                            std::memcpy(&acc[m][n], out + m * p.outStride + n * VEC, sizeof(vf));
-                    }
-                const float* w = p.weights + (size_t(b) * p.cin + c0) * TAPS * MR;
-                const float* in = p.input + size_t(c0) * p.planeStride + q;
-                for (int c = c0; c < c1; c++, in += p.planeStride, w += TAPS * MR)
+                for (int k = 0; k < TAPS; k++)
                 {
-                    for (int k = 0; k < TAPS; k++)
+                    const float* x = in + p.offsets[k];
+                    vf xv[NR];
+                    for (int n = 0; n < NR; n++)
+                        std::memcpy(&xv[n], x + n * VEC, sizeof(vf));  // unaligned load
+                    const float* wk = w + k * MR;
+                    for (int m = 0; m < MR; m++)
                     {
-                        const float* x = in + p.offsets[k];
-                        vf xv[NR];
+                        const vf wv = wk[m] - zero;  // broadcast; "x - 0" folds to x, "0 + x" does not (x = -0)
                         for (int n = 0; n < NR; n++)
-                            std::memcpy(&xv[n], x + n * VEC, sizeof(vf));  // unaligned load
-                        const float* wk = w + k * MR;
-                        for (int m = 0; m < MR; m++)
-                        {
-                            const vf wv = wk[m] - zero;  // broadcast; "x - 0" folds to x, "0 + x" does not (x = -0)
-                            for (int n = 0; n < NR; n++)
-                                acc[m][n] += xv[n] * wv;
-                        }
+                            acc[m][n] += xv[n] * wv;
                     }
                 }
-                for (int m = 0; m < MR && b * MR + m < p.cout; m++)
-                    for (int n = 0; n < NR; n++)
-                    {
-                        vf v = acc[m][n];
-                        if (last && p.activation != ACT_NONE)
-                            v = v > zero ? v : zero;
-                        if (last && p.activation == ACT_RELU6)
-                            v = v < six ? v : six;
-                        if (last && p.residual)
-                        {
-                            vf s;
-                            std::memcpy(&s, p.residual + (size_t(b) * MR + m) * p.outStride + q + n * VEC, sizeof(vf));
-                            v += s;
-                        }
-                        std::memcpy(out + m * p.outStride + n * VEC, &v, sizeof(vf));
-                    }
             }
+            float* out = p.output + size_t(b) * MR * p.outStride + q;
+            const float* res = p.residual ? p.residual + size_t(b) * MR * p.outStride + q : nullptr;
+            for (int m = 0; m < MR && b * MR + m < p.cout; m++)
+                for (int n = 0; n < NR; n++)
+                {
+                    vf v = acc[m][n];
+                    if (p.activation != ACT_NONE)
+                        v = v > zero ? v : zero;
+                    if (p.activation == ACT_RELU6)
+                        v = v < six ? v : six;
+                    if (res)
+                    {
+                        vf s;
+                        std::memcpy(&s, res + m * p.outStride + n * VEC, sizeof(vf));
+                        v += s;
+                    }
+                    std::memcpy(out + m * p.outStride + n * VEC, &v, sizeof(vf));
+                }
         }
     }
 }
 
-// Winograd F(mxm, 3x3) transforms (Lavin & Gray, 2016), m = 2 or 4, for the 3x3 layers without
-// dilation: (m + 2)^2 products per m x m outputs instead of 9 m^2 (16 for 4 at m = 2, 36 for 16
-// at m = 4), the products being (m + 2)^2 independent GEMMs, U[xi] (cout x cin) times V[xi]
-// (cin x tiles), that the 1x1 kernel above runs. Transforms go VEC tiles at a time along a tile
-// row: the padded input rows are stored split into m phases (P_r[k] = padded column m k + r), so
-// column j of tiles tx..tx+VEC-1 is the vector P_{j % m}[tx + j / m ..]; output rows are
-// written in phases the same way and interleaved when copied out.
+// Winograd F(4x4, 3x3) transforms (Lavin & Gray, 2016) for the 3x3 layers without dilation: 36
+// products per 4x4 outputs instead of 144, the products being 36 independent GEMMs, U[xi]
+// (cout x cin) times V[xi] (cin x tiles), that the 1x1 kernel above runs. Transforms go VEC
+// tiles at a time along a tile row: the padded input rows are stored split into M = 4 phases
+// (P_r[k] = padded column M k + r), so column j of tiles tx..tx+VEC-1 is the vector
+// P_{j % M}[tx + j / M ..]; output rows are written in phases the same way and interleaved when
+// copied out. F(2x2, 3x3) was measured too (doc/performance.md): it beat both only for 128
+// channels at 32x32, where the direct kernel is used.
 //
-// m = 2: B^T = [1 0 -1 0; 0 1 1 0; 0 -1 1 0; 0 1 0 -1],  A^T = [1 1 1 0; 0 1 -1 -1].
-// m = 4: B^T = [4 0 -5 0 1 0; 0 -4 -4 1 1 0; 0 4 -4 -1 1 0; 0 -2 -1 2 1 0; 0 2 -1 -2 1 0;
-//               0 4 0 -5 0 1],  A^T = [1 1 1 1 1 0; 0 1 -1 2 -2 0; 0 1 1 4 4 0; 0 1 -1 8 -8 1].
+// B^T = [4 0 -5 0 1 0; 0 -4 -4 1 1 0; 0 4 -4 -1 1 0; 0 -2 -1 2 1 0; 0 2 -1 -2 1 0; 0 4 0 -5 0 1],
+// A^T = [1 1 1 1 1 0; 0 1 -1 2 -2 0; 0 1 1 4 4 0; 0 1 -1 8 -8 1].
 
 template <typename V, int M> struct Winograd;
-
-template <typename V> struct Winograd<V, 2>
-{
-    static void input(const V* d, V* v)  // B^T d
-    {
-        v[0] = d[0] - d[2]; v[1] = d[1] + d[2]; v[2] = d[2] - d[1]; v[3] = d[1] - d[3];
-    }
-    static void output(const V* x, V* y)  // A^T x
-    {
-        y[0] = x[0] + x[1] + x[2]; y[1] = x[1] - x[2] - x[3];
-    }
-};
 
 template <typename V> struct Winograd<V, 4>
 {

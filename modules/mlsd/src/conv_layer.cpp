@@ -8,7 +8,7 @@
 // Winograd. Here (conv_kernel.hpp):
 //  - a register-blocked direct kernel, built for AVX-512 and for AVX2 and picked at run time
 //    (412 GFLOP/s on the large model's 128 -> 128 3x3 at 256 x 256), that also runs the 1x1 ones;
-//  - Winograd F(4x4, 3x3) (or F(2x2, 3x3)) for the 3x3 layers where it pays (useWinograd), its
+//  - Winograd F(4x4, 3x3) for the 3x3 layers where it pays (useWinograd), its
 //    products run as GEMMs by the 1x1 kernel.
 // On a CPU with neither instruction set, or a non-CPU target, the graph keeps its Conv nodes.
 //
@@ -41,7 +41,7 @@ fastconv::Kernel bestKernel()
 {
     static const fastconv::Kernel k = [] {
         const fastconv::Kernel avx512 = fastconv::kernelAvx512(), avx2 = fastconv::kernelAvx2();
-        const fastconv::Kernel none{"none", 0, 0, nullptr, nullptr, 0, {nullptr, nullptr}, {nullptr, nullptr}};
+        const fastconv::Kernel none{"none", 0, 0, nullptr, nullptr, 0, nullptr, nullptr};
         // MLSD_CONV_KERNEL=avx2 or none: a narrower choice than the CPU allows (to test and time
         // the AVX2 kernel, or the stock layers, on an AVX-512 machine). Never a wider one.
         const char* env = std::getenv("MLSD_CONV_KERNEL");
@@ -98,21 +98,15 @@ public:
         }
         blocks = blocksN;
 
-        // Winograd F(mxm, 3x3) where it pays (see useWinograd); mlsd_winograd = 0 turns it off,
-        // 2 or 4 picks m (default 4).
-        const int wg = params.get<int>("mlsd_winograd", 4);
-        winograd = taps == 9 && dilation == 1 && (wg == 2 || wg == 4) && cin >= 32 && cout >= 32;
+        // Winograd F(4x4, 3x3) where it pays (see useWinograd).
+        winograd = taps == 9 && dilation == 1 && cin >= 32 && cout >= 32;
         if (winograd)
         {
-            // U[xi] = (G g G^T) per (o, c), packed per xi as the 1x1 kernel reads weights.
-            //   m = 2: G = [1 0 0; 1/2 1/2 1/2; 1/2 -1/2 1/2; 0 0 1]
-            //   m = 4: G = [1/4 0 0; -1/6 -1/6 -1/6; -1/6 1/6 -1/6; 1/24 1/12 1/6; 1/24 -1/12 1/6; 0 0 1]
-            wgM = wg;
-            const int N = wgM + 2;
-            const double g2[4][3] = {{1, 0, 0}, {0.5, 0.5, 0.5}, {0.5, -0.5, 0.5}, {0, 0, 1}};
-            const double g4[6][3] = {{0.25, 0, 0}, {-1.0 / 6, -1.0 / 6, -1.0 / 6}, {-1.0 / 6, 1.0 / 6, -1.0 / 6},
-                                     {1.0 / 24, 1.0 / 12, 1.0 / 6}, {1.0 / 24, -1.0 / 12, 1.0 / 6}, {0, 0, 1}};
-            auto G = [&](int i, int k) { return wgM == 2 ? g2[i][k] : g4[i][k]; };
+            // U[xi] = (G g G^T) per (o, c), packed per xi as the 1x1 kernel reads weights, with
+            // G = [1/4 0 0; -1/6 -1/6 -1/6; -1/6 1/6 -1/6; 1/24 1/12 1/6; 1/24 -1/12 1/6; 0 0 1].
+            const int N = fastconv::kWinogradM + 2;
+            const double G[6][3] = {{0.25, 0, 0}, {-1.0 / 6, -1.0 / 6, -1.0 / 6}, {-1.0 / 6, 1.0 / 6, -1.0 / 6},
+                                    {1.0 / 24, 1.0 / 12, 1.0 / 6}, {1.0 / 24, -1.0 / 12, 1.0 / 6}, {0, 0, 1}};
             wgWeights.assign(size_t(N * N) * blocksN * cin * mr, 0.f);
             for (int o = 0; o < cout; o++)
                 for (int c = 0; c < cin; c++)
@@ -124,7 +118,7 @@ public:
                             double u = 0;
                             for (int ky = 0; ky < 3; ky++)
                                 for (int kx = 0; kx < 3; kx++)
-                                    u += G(i, ky) * g[ky * 3 + kx] * G(j, kx);
+                                    u += G[i][ky] * g[ky * 3 + kx] * G[j][kx];
                             wgWeights[((size_t(i * N + j) * blocksN + o / mr) * cin + c) * mr + o % mr] = float(u);
                         }
                 }
@@ -162,7 +156,7 @@ public:
         }
         const Geometry g = geometry(inputs[0][2], inputs[0][3]);
         internals.assign(1, dnn::MatShape{1, int(size_t(cin) * g.planeStride)});
-        internals.push_back(dnn::MatShape{1, int(size_t(blocks) * kernel.mr * g.outStride)});
+        internals.push_back(dnn::MatShape{1, int(size_t(cout) * g.outStride)});
         return false;
     }
 
@@ -275,13 +269,12 @@ public:
 
     void forwardWinograd(const Mat& src, const Mat* skip, Mat& dst, std::vector<Mat>& internals)
     {
-        const int H = src.size[2], W = src.size[3], m = wgM, N = m + 2;
+        const int H = src.size[2], W = src.size[3], m = fastconv::kWinogradM, N = m + 2;
         const WinogradGeometry g = winogradGeometry(H, W);
         float* padded = internals[0].ptr<float>();
         float* outRows = internals[1].ptr<float>();
         const int rowChunks = (g.th + g.rowsPerChunk - 1) / g.rowsPerChunk, colChunks = g.twp / g.cw;
         const int chunks = rowChunks * colChunks;
-        const int variant = m == 2 ? 0 : 1;
         for (int n = 0; n < src.size[0]; n++)
         {
             const float* in = src.ptr<float>(n);
@@ -341,7 +334,7 @@ public:
                     const size_t used = size_t(w.rows) * g.cw;
                     for (size_t i = 0; i < size_t(N * N) * cin; i++)
                         std::fill(w.V + i * g.positions + used, w.V + (i + 1) * g.positions, 0.f);
-                    kernel.winogradInput[variant](w);
+                    kernel.winogradInput(w);
                     fastconv::Problem p = problem();
                     p.bias = zeros.data();
                     p.activation = fastconv::ACT_NONE;
@@ -353,7 +346,7 @@ public:
                         p.output = w.M + size_t(xi) * cout * g.positions;
                         kernel.run1(p, 0, int(g.positions / kernel.tileSize));
                     }
-                    kernel.winogradOutput[variant](w);
+                    kernel.winogradOutput(w);
                 }
             }, chunks);
             // Output phases back into H x W planes (plus the residual).
@@ -398,7 +391,6 @@ public:
         fastconv::Problem p;
         std::memset(&p, 0, sizeof(p));
         p.cin = cin;
-        p.cinBlock = 1 << 30;  // measured: chunking input channels (16, 32) is 5-10% slower here
         p.weights = packed.data();
         p.bias = bias.data();
         p.cout = cout;
@@ -440,7 +432,7 @@ private:
     WinogradGeometry winogradGeometry(int H, int W) const
     {
         WinogradGeometry g;
-        const int m = wgM;
+        const int m = fastconv::kWinogradM;
         g.th = (H + m - 1) / m;
         const int tw = (W + m - 1) / m;
         // Tiles per row in whole kernel tiles when a row holds more than one (the GEMM's positions
@@ -474,23 +466,8 @@ private:
     fastconv::Kernel kernel;
     int dilation = 1, activation = 0, cin = 0, cout = 0, blocks = 0, taps = 9;
     bool winograd = false, residual = false;
-    int wgM = 4;
     std::vector<float> packed, bias, wgWeights, zeros;
 };
-
-const onnx::AttributeProto* attr(const onnx::NodeProto& n, const char* name)
-{
-    for (const auto& a : n.attribute())
-        if (a.name() == name)
-            return &a;
-    return nullptr;
-}
-
-std::vector<int64_t> ints(const onnx::NodeProto& n, const char* name, std::vector<int64_t> def)
-{
-    const onnx::AttributeProto* a = attr(n, name);
-    return a ? std::vector<int64_t>(a->ints().begin(), a->ints().end()) : def;
-}
 
 onnx::AttributeProto intAttr(const char* name, int64_t v)
 {
@@ -546,11 +523,11 @@ int routeConvolutions(onnx::ModelProto& model)
         if (n.op_type() != "Conv" || n.input_size() < 2 || !inits.count(n.input(1)))
             continue;
         const onnx::TensorProto& w = *inits[n.input(1)];
-        const std::vector<int64_t> k = ints(n, "kernel_shape", {w.dims_size() == 4 ? w.dims(2) : 0, w.dims_size() == 4 ? w.dims(3) : 0});
-        const std::vector<int64_t> s = ints(n, "strides", {1, 1}), dil = ints(n, "dilations", {1, 1});
-        const std::vector<int64_t> pads = ints(n, "pads", {0, 0, 0, 0});
-        const onnx::AttributeProto* group = attr(n, "group");
-        const onnx::AttributeProto* autoPad = attr(n, "auto_pad");
+        const std::vector<int64_t> k = intsAttr(n, "kernel_shape", {w.dims_size() == 4 ? w.dims(2) : 0, w.dims_size() == 4 ? w.dims(3) : 0});
+        const std::vector<int64_t> s = intsAttr(n, "strides", {1, 1}), dil = intsAttr(n, "dilations", {1, 1});
+        const std::vector<int64_t> pads = intsAttr(n, "pads", {0, 0, 0, 0});
+        const onnx::AttributeProto* group = findAttr(n, "group");
+        const onnx::AttributeProto* autoPad = findAttr(n, "auto_pad");
         const bool bias = n.input_size() > 2 && !n.input(2).empty();
         // 3x3 with "same" padding (pads = dilation), or 1x1 without; stride 1, one group.
         const bool k3 = k == std::vector<int64_t>{3, 3} && dil.size() == 2 && dil[0] == dil[1] && dil[0] >= 1 &&
@@ -563,15 +540,15 @@ int routeConvolutions(onnx::ModelProto& model)
             continue;
 
         int act = fastconv::ACT_NONE;
-        if (uses[n.output(0)] == 1 && i + 1 <= g.node_size())
+        if (uses[n.output(0)] == 1)
         {
             for (int j = 0; j < g.node_size(); j++)
             {
                 const onnx::NodeProto& m = g.node(j);
                 if (m.input_size() < 1 || m.input(0) != n.output(0))
                     continue;
-                const onnx::AttributeProto* lo = attr(m, "min");
-                const onnx::AttributeProto* hi = attr(m, "max");
+                const onnx::AttributeProto* lo = findAttr(m, "min");
+                const onnx::AttributeProto* hi = findAttr(m, "max");
                 if (m.op_type() == "Relu")
                     act = fastconv::ACT_RELU;
                 else if (m.op_type() == "Clip" && m.input_size() == 1 && lo && hi && lo->f() == 0.f && hi->f() == 6.f)

@@ -21,7 +21,6 @@ struct Problem
     const float* input;    //!< cin zero-padded planes, planeStride floats apart
     size_t planeStride;
     int cin;
-    int cinBlock;          //!< input channels per pass over a tile (see the kernel)
     int offsets[9];        //!< tap offsets in a padded plane, (ky * Wp + kx) * dilation; {0} for 1x1
     const float* weights;  //!< packed [ceil(cout / MR)][cin][taps][MR], zero beyond cout
     const float* bias;     //!< [ceil(cout / MR) * MR]
@@ -32,22 +31,25 @@ struct Problem
     const float* residual; //!< added after the activation, laid out as output; or nullptr
 };
 
-// One chunk of tile rows of a Winograd F(mxm, 3x3) convolution (conv_kernel.hpp).
+// Output tile side of the Winograd convolution, F(kWinogradM x kWinogradM, 3x3).
+const int kWinogradM = 4;
+
+// One chunk of tile rows of a Winograd F(4x4, 3x3) convolution (conv_kernel.hpp).
 struct WinogradChunk
 {
     // Input: cin planes, planeStride apart, of padded rows rowLen apart, each row in m phases
-    // phaseOffset apart (phase r holds padded columns r, m + r, 2m + r, ...).
+    // phaseOffset apart (phase r holds padded columns r, M + r, 2M + r, ...).
     const float* padded;
     size_t planeStride, rowLen, phaseOffset;
     int cin, cout;
     int ty0, rows;         //!< first tile row, tile rows
     int tx0, cw;           //!< first tile column, tile columns (a multiple of VEC)
     size_t positions;      //!< floats per channel in V and M (>= rows * cw, whole kernel tiles)
-    float* V;              //!< [(m + 2)^2][cin][positions], transformed input
-    float* M;              //!< [(m + 2)^2][cout][positions], the GEMMs' products
+    float* V;              //!< [(M + 2)^2][cin][positions], transformed input
+    float* M;              //!< [(M + 2)^2][cout][positions], the GEMMs' products
     const float* bias;
     int activation;
-    // Output: cout planes, outPlaneStride apart, of rows outRowLen apart in m phases
+    // Output: cout planes, outPlaneStride apart, of rows outRowLen apart in M phases
     // outPhaseOffset apart.
     float* out;
     size_t outPlaneStride, outRowLen, outPhaseOffset;
@@ -63,8 +65,8 @@ struct Kernel
     void (*run3)(const Problem& p, int tileBegin, int tileEnd);
     void (*run1)(const Problem& p, int tileBegin, int tileEnd);
     int vec;  //!< floats per vector: Winograd tile rows are padded to a multiple of it
-    void (*winogradInput[2])(const WinogradChunk& w);   //!< [0]: F(2x2, 3x3), [1]: F(4x4, 3x3)
-    void (*winogradOutput[2])(const WinogradChunk& w);
+    void (*winogradInput)(const WinogradChunk& w);   //!< F(4x4, 3x3) transforms
+    void (*winogradOutput)(const WinogradChunk& w);
 };
 
 //! The AVX-512 and AVX2 (+FMA) kernels; run3 == run1 == nullptr where the compiler could not build them.

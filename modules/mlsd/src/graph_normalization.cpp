@@ -37,18 +37,6 @@ namespace cv {
 namespace mlsd {
 namespace detail {
 
-namespace {
-
-typedef std::unordered_map<std::string, onnx::TensorProto*> ConstMap;
-
-// M-LSD graphs have 100-200 nodes; a bound keeps hostile files from costing unbounded time.
-const int kMaxNodes = 20000;
-
-[[noreturn]] void fail(const std::string& what, const std::string& msg)
-{
-    CV_Error(Error::StsBadArg, "mlsd: " + what + ": " + msg);
-}
-
 const onnx::AttributeProto* findAttr(const onnx::NodeProto& node, const char* name)
 {
     for (const auto& a : node.attribute())
@@ -63,6 +51,18 @@ std::vector<int64_t> intsAttr(const onnx::NodeProto& node, const char* name, std
     if (!a)
         return def;
     return std::vector<int64_t>(a->ints().begin(), a->ints().end());
+}
+
+namespace {
+
+typedef std::unordered_map<std::string, onnx::TensorProto*> ConstMap;
+
+// M-LSD graphs have 100-200 nodes; a bound keeps hostile files from costing unbounded time.
+const int kMaxNodes = 20000;
+
+[[noreturn]] void fail(const std::string& what, const std::string& msg)
+{
+    CV_Error(Error::StsBadArg, "mlsd: " + what + ": " + msg);
 }
 
 int64_t elementCount(const onnx::TensorProto& t, const std::string& what)

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-namespace onnx { class ModelProto; }
+namespace onnx { class ModelProto; class NodeProto; class AttributeProto; }
 
 namespace cv {
 namespace mlsd {
@@ -37,6 +37,11 @@ struct ModelInfo
 //! with NCHW input [1,C,H,W] and the single output [1,16,H/2,W/2]. Throws cv::Exception
 //! (StsBadArg, naming @p what) when the graph is not one it knows how to treat.
 CV_EXPORTS ModelInfo normalizeGraph(onnx::ModelProto& model, const std::string& what);
+
+//! graph_normalization.cpp: a node's attribute by name (nullptr when absent), and an INTS
+//! attribute's values (@p def when absent); shared by the graph rewrites.
+const onnx::AttributeProto* findAttr(const onnx::NodeProto& node, const char* name);
+std::vector<int64_t> intsAttr(const onnx::NodeProto& node, const char* name, std::vector<int64_t> def);
 
 //! Reads, parses, normalises and imports @p path into a ready cv::dnn::Net; with
 //! @p customConvolution, the dense stride-1 3x3 and 1x1 convolutions go to the module's layer (conv_layer.cpp)
