@@ -12,15 +12,6 @@ namespace mlsd {
 
 namespace {
 
-// Channels of the 16 output maps used at inference (M-LSD's TP maps, official order).
-enum { kCenter = 7, kStartDx = 8, kStartDy = 9, kEndDx = 10, kEndDy = 11 };
-
-struct Candidate
-{
-    float score;
-    int index;  // row-major cell index
-};
-
 // Liang-Barsky clip of the segment to [0, w] x [0, h]; false when nothing is left. In double:
 // end points near FLT_MAX apart would overflow float differences into inf and 0 * inf = NaN.
 bool clipSegment(Vec4f& seg, double w, double h)
@@ -110,6 +101,54 @@ void checkParams(const LineSegmentDetector::Params& p)
 namespace detail {
 void checkDetectorParams(const LineSegmentDetector::Params& p) { checkParams(p); }
 
+Mat checkOutputMaps(InputArray _maps, const char* caller)
+{
+    Mat maps = _maps.getMat();
+    if (maps.dims != 4 || maps.size[0] != 1 || maps.size[1] < 12 || maps.type() != CV_32F || maps.size[2] < 1 ||
+        maps.size[3] < 1)
+        CV_Error(Error::StsBadArg, std::string("mlsd: ") + caller + " expects a 1 x C x h x w CV_32F blob with C >= 12");
+    return maps.isContinuous() ? maps : maps.clone();
+}
+
+std::vector<Centre> topCentres(const Mat& maps, int topK, std::vector<float>& score)
+{
+    const int h = maps.size[2], w = maps.size[3], n = h * w;
+    const float* logits = maps.ptr<float>(0, kTpCentre);
+    // Sigmoid first, then compare: the official NMS tests equality of sigmoid values, and two
+    // logits can share one float sigmoid near saturation.
+    score.resize(n);
+    for (int i = 0; i < n; i++)
+        score[i] = 1.f / (1.f + std::exp(-logits[i]));
+
+    // 3x3 max-pool (borders excluded, as MaxPool's padding) and keep the cells equal to it.
+    std::vector<Centre> cand;
+    cand.reserve(1024);
+    for (int y = 0; y < h; y++)
+    {
+        const int y0 = std::max(y - 1, 0), y1 = std::min(y + 1, h - 1);
+        for (int x = 0; x < w; x++)
+        {
+            const int x0 = std::max(x - 1, 0), x1 = std::min(x + 1, w - 1);
+            const float s = score[y * w + x];
+            bool isMax = true;
+            for (int yy = y0; yy <= y1 && isMax; yy++)
+                for (int xx = x0; xx <= x1; xx++)
+                    if (score[yy * w + xx] > s) { isMax = false; break; }
+            // The official top-K runs over the suppressed map, where losers are 0 and can never
+            // pass "score > threshold"; leaving them out changes nothing.
+            if (isMax && s > 0.f && !std::isnan(s))
+                cand.push_back(Centre{s, y * w + x});
+        }
+    }
+    auto better = [](const Centre& a, const Centre& b) {
+        return a.score > b.score || (a.score == b.score && a.index < b.index);
+    };
+    const size_t k = std::min(cand.size(), size_t(topK));
+    std::partial_sort(cand.begin(), cand.begin() + k, cand.end(), better);
+    cand.resize(k);
+    return cand;
+}
+
 Size networkInputSize(Size modelSize, const LineSegmentDetector::Params& p, Size imageSize)
 {
     Size s = p.inputSize == Size() ? modelSize : p.inputSize;
@@ -129,64 +168,28 @@ void decodeSegments(InputArray _maps, Size inputSize, Size imageSize, const Line
 {
     CV_TRACE_FUNCTION();
     checkParams(params);
-    Mat maps = _maps.getMat();
-    if (maps.dims != 4 || maps.size[0] != 1 || maps.size[1] < 12 || maps.type() != CV_32F || maps.size[2] < 1 ||
-        maps.size[3] < 1)
-        CV_Error(Error::StsBadArg, "mlsd: decodeSegments expects a 1 x C x h x w CV_32F blob with C >= 12");
-    if (!maps.isContinuous())
-        maps = maps.clone();
+    Mat maps = detail::checkOutputMaps(_maps, "decodeSegments");
     if (inputSize.width <= 0 || inputSize.height <= 0 || imageSize.width <= 0 || imageSize.height <= 0)
         CV_Error(Error::StsBadArg, "mlsd: decodeSegments needs positive input and image sizes");
 
-    const int h = maps.size[2], w = maps.size[3], n = h * w;
-    const float* logits = maps.ptr<float>(0, kCenter);
-    // Sigmoid first, then compare: the official NMS tests equality of sigmoid values, and two
-    // logits can share one float sigmoid near saturation.
-    std::vector<float> score(n);
-    for (int i = 0; i < n; i++)
-        score[i] = 1.f / (1.f + std::exp(-logits[i]));
-
-    // 3x3 max-pool (borders excluded, as MaxPool's padding) and keep the cells equal to it.
-    std::vector<Candidate> cand;
-    cand.reserve(1024);
-    for (int y = 0; y < h; y++)
-    {
-        const int y0 = std::max(y - 1, 0), y1 = std::min(y + 1, h - 1);
-        for (int x = 0; x < w; x++)
-        {
-            const int x0 = std::max(x - 1, 0), x1 = std::min(x + 1, w - 1);
-            const float s = score[y * w + x];
-            bool isMax = true;
-            for (int yy = y0; yy <= y1 && isMax; yy++)
-                for (int xx = x0; xx <= x1; xx++)
-                    if (score[yy * w + xx] > s) { isMax = false; break; }
-            // The official top-K runs over the suppressed map, where losers are 0 and can never
-            // pass "score > threshold"; leaving them out changes nothing.
-            if (isMax && s > 0.f && !std::isnan(s))
-                cand.push_back(Candidate{s, y * w + x});
-        }
-    }
-    auto better = [](const Candidate& a, const Candidate& b) {
-        return a.score > b.score || (a.score == b.score && a.index < b.index);
-    };
-    const size_t k = std::min(cand.size(), size_t(params.topK));
-    std::partial_sort(cand.begin(), cand.begin() + k, cand.end(), better);
-    cand.resize(k);
+    const int h = maps.size[2], w = maps.size[3];
+    std::vector<float> score;
+    const std::vector<detail::Centre> cand = detail::topCentres(maps, params.topK, score);
 
     // Map pixels -> network-input pixels -> image pixels, per axis.
     const float mapToInX = float(inputSize.width) / w, mapToInY = float(inputSize.height) / h;
     const float sx = mapToInX * float(imageSize.width) / inputSize.width;
     const float sy = mapToInY * float(imageSize.height) / inputSize.height;
     const float minLenMap = params.lengthThreshold / mapToInX;  // official: in map pixels
-    const float* dxs = maps.ptr<float>(0, kStartDx);
-    const float* dys = maps.ptr<float>(0, kStartDy);
-    const float* dxe = maps.ptr<float>(0, kEndDx);
-    const float* dye = maps.ptr<float>(0, kEndDy);
+    const float* dxs = maps.ptr<float>(0, detail::kTpStartDx);
+    const float* dys = maps.ptr<float>(0, detail::kTpStartDy);
+    const float* dxe = maps.ptr<float>(0, detail::kTpEndDx);
+    const float* dye = maps.ptr<float>(0, detail::kTpEndDy);
 
     std::vector<Vec4f> lines, kept;  // kept: in map pixels, for duplicate merging
     std::vector<float> scores;
     const float mergeMap = params.mergeDistance / mapToInX;
-    for (const Candidate& c : cand)
+    for (const detail::Centre& c : cand)
     {
         if (!(c.score > params.scoreThreshold))
             continue;

@@ -15,6 +15,17 @@ LineSegmentDetector::Params::Params()
 {
 }
 
+LineSegmentDetector::Params LineSegmentDetector::Params::forControlNet()
+{
+    Params p;
+    p.scoreThreshold = 0.10f;
+    p.lengthThreshold = 0.2f;  // the annotator's distance threshold 0.1, in output-map px
+    p.topK = 200;
+    p.clipToImage = false;
+    p.inputSize = Size(512, 512);
+    return p;
+}
+
 LineSegmentDetector::Params LineSegmentDetector::Params::forEvaluation()
 {
     Params p;
@@ -92,6 +103,16 @@ public:
         if (scores.needed()) s.copyTo(scores);
     }
 
+    void detectSquares(InputArray image, OutputArrayOfArrays squares, OutputArray scores, OutputArray lines,
+                       OutputArray corners, const SquareParams& squareParams) CV_OVERRIDE
+    {
+        CV_TRACE_FUNCTION();
+        std::lock_guard<std::mutex> lock(mutex);
+        Size inputSize;
+        Mat maps = forward(image, inputSize);
+        decodeSquares(maps, inputSize, image.size(), squareParams, squares, scores, lines, corners);
+    }
+
     void drawSegments(InputOutputArray image, InputArray lines) CV_OVERRIDE
     {
         classical->drawSegments(image, lines);
@@ -136,16 +157,22 @@ private:
         configured = true;
     }
 
-    void run(InputArray image, OutputArray lines, Mat& scores)
+    // The network's output maps for @p image; the caller holds the lock (cv::dnn::Net::forward
+    // is not reentrant: one call at a time per detector).
+    Mat forward(InputArray image, Size& inputSize)
     {
-        // cv::dnn::Net::forward is not reentrant: one call at a time per detector.
-        std::lock_guard<std::mutex> lock(mutex);
-        const Size imageSize = image.size();
-        const Size inputSize = detail::networkInputSize(info.inputSize, params, imageSize);
+        inputSize = detail::networkInputSize(info.inputSize, params, image.size());
         detail::makeInputBlob(image, inputSize, info.inputChannels, blob);
         net.setInput(blob);
-        Mat maps = net.forward(info.outputName);
-        decodeSegments(maps, inputSize, imageSize, params, lines, scores);
+        return net.forward(info.outputName);
+    }
+
+    void run(InputArray image, OutputArray lines, Mat& scores)
+    {
+        std::lock_guard<std::mutex> lock(mutex);
+        Size inputSize;
+        Mat maps = forward(image, inputSize);
+        decodeSegments(maps, inputSize, image.size(), params, lines, scores);
     }
 
     mutable std::mutex mutex;

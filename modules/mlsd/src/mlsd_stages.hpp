@@ -67,6 +67,24 @@ CV_EXPORTS const char* customConvolutionKernel();
 //! Params::fastConvolution, with the OpenCV backend on the CPU target and a CPU that has the kernel.
 CV_EXPORTS bool useCustomConvolution(const LineSegmentDetector::Params& p);
 
+//! decoding.cpp: channels of the 16 output maps that inference reads (the TP maps, official order).
+enum MapChannel { kTpCentre = 7, kTpStartDx = 8, kTpStartDy = 9, kTpEndDx = 10, kTpEndDy = 11 };
+
+//! A surviving centre: its sigmoid score and row-major cell index in the output map.
+struct Centre
+{
+    float score;
+    int index;
+};
+
+//! The output blob as decoding reads it, continuous; throws cv::Exception (StsBadArg, naming
+//! @p caller) unless it is 1 x C x h x w CV_32F with C >= 12.
+Mat checkOutputMaps(InputArray maps, const char* caller);
+
+//! The official centre selection: sigmoid of the TP centre map (into @p score, h*w), 3x3 max
+//! suppression (ties keep every tied cell), the @p topK best survivors, ties by lower index.
+std::vector<Centre> topCentres(const Mat& maps, int topK, std::vector<float>& score);
+
 //! Throws cv::Exception (StsOutOfRange) naming the first field of @p p out of its range.
 CV_EXPORTS void checkDetectorParams(const LineSegmentDetector::Params& p);
 

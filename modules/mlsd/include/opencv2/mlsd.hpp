@@ -7,6 +7,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/dnn.hpp>
+#include "opencv2/mlsd/squares.hpp"
+#include "opencv2/mlsd/evaluation.hpp"
 
 /**
 @defgroup mlsd M-LSD: deep line segment detection
@@ -115,6 +117,15 @@ public:
             @return the defaults with those four fields changed. */
         static Params forEvaluation();
 
+        /** @brief The settings of ControlNet's "mlsd" annotator (lllyasviel/ControlNet
+            `annotator/mlsd`, its defaults): score > 0.10, length > 0.1 output-map px (0.2 input px,
+            practically no threshold), top-K 200, no clipping, 512 x 512 input. The annotator runs its
+            network at the image's own size after resizing the short side to 512 and both sides to
+            multiples of 64: set #inputSize to controlNetInputSize() of each image for that. Use it
+            with `mlsd_512x512_large.onnx` and draw the result with drawLineMap().
+            @return the defaults with those fields changed. */
+        static Params forControlNet();
+
         /** @brief Reads the fields present in @p fn (names as the members); absent ones keep their value.
             @param fn a map node, e.g. `fs["params"]`; an empty node changes nothing. */
         void read(const FileNode& fn);
@@ -148,6 +159,24 @@ public:
     @param scores `1xN CV_32F` (or `std::vector<float>`), the centre score of each segment.
     */
     CV_WRAP virtual void detectWithScores(InputArray image, OutputArray lines, OutputArray scores) = 0;
+
+    /** @brief The box mode: quadrilaterals (documents, screens, boards) built from the segments, as
+    the official pipeline's `pred_squares` (see cv::mlsd::SquareParams for what it computes).
+
+    Runs the network as detect() does (this detector's input size and engine settings), then
+    cv::mlsd::decodeSquares() with @p params; this detector's own thresholds do not apply.
+    @param image as in detect().
+    @param squares the quadrilaterals, best first, each 4 corners `CV_32SC2` (integers, image
+           pixels) in the order top-left, top-right, bottom-right, bottom-left:
+           `std::vector<std::vector<Point>>` for example. Empty when none is found.
+    @param scores `1xN CV_32F` score of each quadrilateral (higher is better; may be negative).
+    @param lines `1xM CV_32FC4`, the merged lines the corners were found on, image pixels.
+    @param corners `1xK CV_32SC2`, every corner candidate, image pixels.
+    @param params the box mode's thresholds and weights (default: the official ones).
+    */
+    CV_WRAP virtual void detectSquares(InputArray image, OutputArrayOfArrays squares, OutputArray scores = noArray(),
+                                       OutputArray lines = noArray(), OutputArray corners = noArray(),
+                                       const cv::mlsd::SquareParams& params = cv::mlsd::SquareParams()) = 0;
 
     /** @brief Draws segments on @p image, exactly as cv::LineSegmentDetector::drawSegments.
     @param image the image to draw on (gray images are converted to BGR, as imgproc does).
@@ -209,6 +238,26 @@ to @p imageSize.
 CV_EXPORTS_W void decodeSegments(InputArray maps, Size inputSize, Size imageSize,
                                  const cv::mlsd::LineSegmentDetector::Params& params,
                                  OutputArray lines, OutputArray scores = noArray());
+
+/** @brief Draws segments as a line map: the conditioning image of ControlNet's "mlsd" models.
+
+White (255) lines on black, 8-bit single channel, drawn as that annotator does: end points
+truncated toward zero to integers, cv::line with 8-connectivity and no anti-aliasing.
+@param size the map's size (the image's, for lines from detect()).
+@param lines segments `(x1, y1, x2, y2)` in pixels of @p size: `std::vector<Vec4f>`, a `1xN CV_32FC4`
+       Mat (as detect() returns) or `std::vector<Vec4i>`.
+@param map output `CV_8UC1` image of @p size.
+@param thickness line thickness in pixels (the annotator's 1).
+*/
+CV_EXPORTS_W void drawLineMap(Size size, InputArray lines, OutputArray map, int thickness = 1);
+
+/** @brief The network input size ControlNet's annotator uses for an image: the short side scaled
+to @p resolution, then both sides rounded to the nearest multiple of 64.
+@param imageSize the image's size.
+@param resolution the annotator's detection resolution (its default 512).
+@return the size to put in LineSegmentDetector::Params::inputSize (each side at least 64).
+*/
+CV_EXPORTS_W Size controlNetInputSize(Size imageSize, int resolution = 512);
 
 //! @}
 
