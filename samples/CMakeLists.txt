@@ -1,7 +1,11 @@
 # Samples link the module, imgcodecs and videoio only (no highgui: they write files, never open
 # windows). ximgproc (FastLineDetector) is used where the installed OpenCV has it.
-add_executable(mlsd_detect mlsd_detect.cpp)
-target_link_libraries(mlsd_detect PRIVATE opencv_mlsd opencv_imgcodecs)
+add_executable(mlsd_detect mlsd_detect.cpp detect_folder.cpp)
+add_executable(mlsd_scan mlsd_scan.cpp)
+target_link_libraries(mlsd_scan PRIVATE opencv_mlsd opencv_imgcodecs)
+
+find_package(Threads REQUIRED)
+target_link_libraries(mlsd_detect PRIVATE opencv_mlsd opencv_imgcodecs Threads::Threads)
 
 foreach(sample mlsd_eval compare_lsd)
   add_executable(${sample} ${sample}.cpp)
@@ -17,7 +21,7 @@ if(TARGET opencv_videoio)
   target_link_libraries(mlsd_video PRIVATE opencv_mlsd opencv_videoio)
 endif()
 
-install(TARGETS mlsd_detect mlsd_eval compare_lsd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS mlsd_detect mlsd_scan mlsd_eval compare_lsd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(TARGET mlsd_video)
   install(TARGETS mlsd_video RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

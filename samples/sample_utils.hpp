@@ -3,10 +3,14 @@
 #ifndef MLSD_SAMPLE_UTILS_HPP
 #define MLSD_SAMPLE_UTILS_HPP
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <string>
+#include <vector>
 
 namespace sample {
 
@@ -56,6 +60,9 @@ public:
         return argv_[++i_];
     }
     double number() { return parseNumber(flag_, value()); }
+    //! Whether the flag is followed by a value (an argument not starting with "--"), for flags
+    //! whose value is optional.
+    bool hasValue() const { return i_ + 1 < argc_ && std::string(argv_[i_ + 1]).compare(0, 2, "--") != 0; }
 
 private:
     int argc_;
@@ -74,6 +81,53 @@ inline std::string jsonString(const std::string& s)
         else r += c;
     }
     return r + "\"";
+}
+
+//! `"lines": [[x1, y1, x2, y2, score], ...]` (image px, 4 decimals; score 6), or with
+//! @p separateScores `"lines": [[x1, y1, x2, y2], ...], "scores": [...]`.
+inline std::string linesJson(const std::vector<cv::Vec4f>& lines, const std::vector<float>& scores,
+                             bool separateScores = false)
+{
+    std::string r = "\"lines\": [", s = "\"scores\": [";
+    char buf[160];
+    for (size_t k = 0; k < lines.size(); k++)
+    {
+        std::snprintf(buf, sizeof(buf), "%s[%.4f, %.4f, %.4f, %.4f", k ? ", " : "", lines[k][0], lines[k][1],
+                      lines[k][2], lines[k][3]);
+        r += buf;
+        std::snprintf(buf, sizeof(buf), "%s%.6f", separateScores ? (k ? ", " : "") : ", ", scores[k]);
+        (separateScores ? s : r) += buf;
+        r += "]";
+    }
+    return separateScores ? r + "], " + s + "]" : r + "]";
+}
+
+//! `"squares": [[[x,y],[x,y],[x,y],[x,y]], ...], "square_scores": [...]`, best first.
+inline std::string squaresJson(const std::vector<std::vector<cv::Point>>& squares, const std::vector<float>& scores)
+{
+    std::string r = "\"squares\": [", s = "\"square_scores\": [";
+    char buf[96];
+    for (size_t k = 0; k < squares.size(); k++)
+    {
+        r += k ? ", [" : "[";
+        for (size_t c = 0; c < squares[k].size(); c++)
+        {
+            std::snprintf(buf, sizeof(buf), "%s[%d, %d]", c ? ", " : "", squares[k][c].x, squares[k][c].y);
+            r += buf;
+        }
+        r += "]";
+        std::snprintf(buf, sizeof(buf), "%s%.6f", k ? ", " : "", scores[k]);
+        s += buf;
+    }
+    return r + "], " + s + "]";
+}
+
+//! Draws the first @p count quadrilaterals: the best in green, 3 px, the others in yellow, 1 px.
+inline void drawSquares(cv::Mat& canvas, const std::vector<std::vector<cv::Point>>& squares, size_t count)
+{
+    for (size_t k = std::min(count, squares.size()); k-- > 0;)
+        cv::polylines(canvas, std::vector<std::vector<cv::Point>>{squares[k]}, true,
+                      k == 0 ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 255, 255), k == 0 ? 3 : 1, cv::LINE_AA);
 }
 
 } // namespace sample

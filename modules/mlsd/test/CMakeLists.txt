@@ -59,6 +59,20 @@ if(TARGET mlsd_video)
                    $<TARGET_FILE:sample_check> ${MLSD_MODELS_DIR} ${MLSD_TEST_DATA_PATH})
 endif()
 
+# The use cases: box mode, document scanning, ControlNet line maps, folders (resume, shards).
+foreach(part squares linemap folder)
+  if(TARGET mlsd_detect)
+    add_test(NAME Mlsd_UseCases.${part}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/use_cases_smoke.sh ${part} $<TARGET_FILE:mlsd_detect>
+                     $<TARGET_FILE:sample_check> ${MLSD_MODELS_DIR} ${MLSD_TEST_DATA_PATH})
+  endif()
+endforeach()
+if(TARGET mlsd_scan)
+  add_test(NAME Mlsd_UseCases.scan
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/use_cases_smoke.sh scan $<TARGET_FILE:mlsd_scan>
+                   $<TARGET_FILE:sample_check> ${MLSD_MODELS_DIR} ${MLSD_TEST_DATA_PATH})
+endif()
+
 # The API reference builds with warnings as errors (every public symbol documented).
 if(TARGET doc)
   add_test(NAME Mlsd_Doc.api_reference_builds_without_warnings

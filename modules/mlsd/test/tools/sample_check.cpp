@@ -3,6 +3,8 @@
 //   sample_check image FILE WIDTH HEIGHT       FILE decodes, and is WIDTH x HEIGHT (-1: any)
 //   sample_check video FILE WIDTH HEIGHT N     FILE opens with cv::VideoCapture and yields N frames of that size
 //   sample_check sequence OUTDIR W H IMG...    writes IMGs resized to W x H as OUTDIR/seq_00.png, seq_01.png, ...
+//   sample_check linemap FILE WIDTH HEIGHT     FILE is an 8-bit single-channel WIDTH x HEIGHT map of 0 and 255
+//                                              only, with lines on it; prints the number of 255 pixels
 // Exit 0 when the check holds; 1 and a one-line reason otherwise.
 
 #include <opencv2/imgcodecs.hpp>
@@ -38,6 +40,19 @@ int main(int argc, char** argv)
         const int w = std::atoi(argv[3]), h = std::atoi(argv[4]);
         if ((w >= 0 && m.cols != w) || (h >= 0 && m.rows != h))
             return fail(std::string(argv[2]) + " is " + std::to_string(m.cols) + "x" + std::to_string(m.rows));
+        return 0;
+    }
+    if (cmd == "linemap" && argc == 5)
+    {
+        cv::Mat m = cv::imread(argv[2], cv::IMREAD_UNCHANGED);
+        if (m.empty()) return fail(std::string("cannot decode ") + argv[2]);
+        if (m.type() != CV_8UC1) return fail(std::string(argv[2]) + " is not 8-bit single-channel");
+        if (m.cols != std::atoi(argv[3]) || m.rows != std::atoi(argv[4]))
+            return fail(std::string(argv[2]) + " is " + std::to_string(m.cols) + "x" + std::to_string(m.rows));
+        const int on = cv::countNonZero(m == 255), off = cv::countNonZero(m == 0);
+        if (on + off != int(m.total())) return fail(std::string(argv[2]) + " holds values other than 0 and 255");
+        if (on < 100) return fail(std::string(argv[2]) + " has only " + std::to_string(on) + " line pixels");
+        std::printf("%d\n", on);
         return 0;
     }
 #ifdef HAVE_OPENCV_VIDEOIO

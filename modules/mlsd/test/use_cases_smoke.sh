@@ -1,0 +1,123 @@
+#!/usr/bin/env bash
+# Smoke tests of the use cases (box mode, document scanning, ControlNet line maps, folders) on
+# the shared images; each part names what failed.
+#   use_cases_smoke.sh squares|scan|linemap|folder TOOL SAMPLE_CHECK MODELS_DIR DATA_DIR
+set -u
+what=$1; cli=$2; check=$3; models=${MLSD_MODELS_DIR:-$4}; data=${MLSD_TEST_DATA_PATH:-$5}
+out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+large=$models/mlsd_512x512_large.onnx
+
+check_refused() {  # args: description, tool name, then the command
+  local what=$1 tool=$2; shift 2
+  "$@" >/dev/null 2>"$out/err" && fail "$what: exit 0"
+  [ "$(wc -l <"$out/err")" -eq 1 ] || fail "$what: message is not one line: $(cat "$out/err")"
+  grep -q "^$tool: " "$out/err" || fail "$what: unexpected message $(cat "$out/err")"
+}
+# A uniform grey 96 x 64 image (binary PGM): no line, no box.
+blank() { { printf 'P5 96 64 255\n'; head -c $((96 * 64)) /dev/zero | tr '\0' '\200'; } >"$1"; }
+
+case $what in
+squares)
+  "$cli" --model "$large" --input "$data/images/board.jpg" --squares --top-squares 3 \
+         --output "$out/board.png" --json "$out/board.json" >"$out/log" || fail "mlsd_detect --squares exited $?"
+  "$check" image "$out/board.png" 640 480 || fail "drawn image"
+  grep -q '"squares": \[\[\[[0-9]*, [0-9]*\], \[' "$out/board.json" || fail "JSON lacks \"squares\""
+  grep -q '"square_scores": \[-\?[0-9]' "$out/board.json" || fail "JSON lacks \"square_scores\""
+  grep -q '"lines": \[\[' "$out/board.json" || fail "JSON lacks \"lines\""
+  n=$(grep -o '\], \[\[' "$out/board.json" | wc -l)
+  grep -q '^[0-9]* squares, the best with score' "$out/log" || fail "no squares summary: $(cat "$out/log")"
+  blank "$out/blank.pgm"
+  "$cli" --model "$large" --input "$out/blank.pgm" --squares --json "$out/blank.json" >/dev/null || fail "blank image: exit $?"
+  grep -q '"squares": \[\], "square_scores": \[\]' "$out/blank.json" || fail "blank image has squares: $(cat "$out/blank.json")"
+  echo "PASS: mlsd_detect --squares drew and listed the squares of board.jpg, none on a blank image"
+  ;;
+scan)
+  "$cli" --model "$large" --input "$data/images/sudoku.png" --output "$out/scan.png" --corners "$out/c.png" \
+         >"$out/log" || fail "mlsd_scan exited $?"
+  read -r w h < <("$check" size "$out/scan.png") || fail "rectified image does not decode"
+  # The sudoku grid (the official best square, ~440 x 490 px in the photo) rectified upright.
+  [ "$w" -gt 400 ] && [ "$w" -lt 600 ] && [ "$h" -gt 400 ] && [ "$h" -lt 600 ] || fail "rectified size ${w}x${h}"
+  "$check" image "$out/c.png" 558 563 || fail "corners image"
+  "$cli" --model "$large" --input "$data/images/sudoku.png" --output "$out/fixed.png" --size 300x200 >/dev/null || fail "--size"
+  "$check" image "$out/fixed.png" 300 200 || fail "--size 300x200 not honoured"
+  blank "$out/blank.pgm"
+  check_refused "no quadrilateral" mlsd_scan "$cli" --model "$large" --input "$out/blank.pgm" --output "$out/none.png"
+  grep -q "no quadrilateral found" "$out/err" || fail "no-square message: $(cat "$out/err")"
+  [ ! -e "$out/none.png" ] || fail "an output was written although no square was found"
+  check_refused "missing image" mlsd_scan "$cli" --model "$large" --input "$out/nothing.png" --output "$out/x.png"
+  check_refused "bad size" mlsd_scan "$cli" --model "$large" --input "$data/images/sudoku.png" --output "$out/x.png" --size 3x
+  echo "PASS: mlsd_scan rectified sudoku.png to ${w}x${h} and refused a blank image"
+  ;;
+linemap)
+  "$cli" --model "$large" --input "$data/images/building.jpg" --preset controlnet --aspect \
+         --line-map "$out/map.png" >/dev/null || fail "mlsd_detect --line-map exited $?"
+  on=$("$check" linemap "$out/map.png" 868 600) || fail "line map"
+  "$cli" --model "$large" --input "$data/images/home.jpg" --line-map "$out/home.png" >/dev/null || fail "default settings"
+  "$check" linemap "$out/home.png" 512 384 >/dev/null || fail "line map of home.jpg"
+  check_refused "line map without a file" mlsd_detect "$cli" --model "$large" --input "$data/images/home.jpg" --line-map
+  check_refused "unknown preset" mlsd_detect "$cli" --model "$large" --preset nope
+  echo "PASS: ControlNet line map of building.jpg ($on line pixels)"
+  ;;
+folder)
+  # A folder tree: the shared images, 20 of the development set's in a subfolder, a corrupt
+  # "image" and a text file.
+  in=$out/in; mkdir -p "$in/wireframe"
+  cp "$data"/images/* "$in/"
+  ls "$data"/wireframe49/images | head -20 | while IFS= read -r f; do cp "$data/wireframe49/images/$f" "$in/wireframe/"; done
+  echo "not an image" >"$in/corrupt.jpg"
+  echo "notes" >"$in/notes.txt"
+  total=$(( $(ls "$in" | grep -c '\.\(jpg\|png\)$') - 1 + $(ls "$in/wireframe" | wc -l) ))
+  run() { "$cli" --model "$large" --input "$in" --threads 1 --line-map "$@"; }
+
+  # Killed part-way, then resumed: every output complete, one JSON line per image.
+  "$cli" --model "$large" --input "$in" --threads 1 --line-map --output "$out/o" --json-lines "$out/all.jsonl" \
+         2>"$out/first.err" &
+  pid=$!  # the tool itself (not a subshell), so that the kill stops it
+  for _ in $(seq 1 100); do  # until a few images are done (at most 10 s)
+    [ -f "$out/all.jsonl" ] && [ "$(wc -l <"$out/all.jsonl")" -ge 3 ] && break
+    sleep 0.1
+  done
+  kill -9 $pid; wait $pid 2>/dev/null
+  before=$(wc -l <"$out/all.jsonl")
+  [ "$before" -lt "$total" ] || fail "the first run finished before it was killed"
+  # What a kill in the middle of a write leaves: a partial last line.
+  printf '{"image": "wireframe/x.png", "width": 5' >>"$out/all.jsonl"
+  run --output "$out/o" --json-lines "$out/all.jsonl" 2>"$out/resume.err" || fail "resumed run exited $?: $(tail -1 "$out/resume.err")"
+  grep -q "already done" "$out/resume.err" || fail "resume did not report what was done"
+  grep -q "partial last line" "$out/resume.err" || fail "the partial line was not reported"
+  grep -q "cannot read image '.*corrupt.jpg'" "$out/resume.err" || fail "corrupt file not reported"
+  grep -q "1 unreadable" "$out/resume.err" || fail "corrupt file not counted"
+  lines=$(wc -l <"$out/all.jsonl")
+  [ "$lines" -eq "$total" ] || fail "$lines JSON lines for $total images"
+  [ "$(grep -c '^{"image": ".*", "width": [0-9]*, "height": [0-9]*, "lines": \[.*\], "scores": \[.*\]}$' "$out/all.jsonl")" -eq "$total" ] \
+    || fail "a JSON line is not of the documented form"
+  dups=$(grep -o '^{"image": "[^"]*"' "$out/all.jsonl" | sort | uniq -d | wc -l)
+  [ "$dups" -eq 0 ] || fail "$dups images have more than one JSON line"
+  [ -z "$(find "$out/o" -name '*.mlsd-partial')" ] || fail "temporary files left behind"
+  n=0
+  while IFS= read -r f; do
+    "$check" image "$f" -1 -1 || fail "$f does not decode"
+    n=$((n + 1))
+  done < <(find "$out/o" -name '*.png')
+  [ "$n" -eq $((2 * total)) ] || fail "$n output images for $total images (drawn + line map each)"
+  # A third run has nothing to do but retry the corrupt file, and writes nothing.
+  run --output "$out/o" --json-lines "$out/all.jsonl" 2>"$out/third.err" || fail "third run"
+  grep -q "$total already done, 1 to do" "$out/third.err" || fail "third run: $(head -1 "$out/third.err")"
+  [ "$(wc -l <"$out/all.jsonl")" -eq "$total" ] || fail "third run appended lines"
+
+  # Shards 0/2 and 1/2 cover every image once.
+  for i in 0 1; do
+    "$cli" --model "$models/mlsd_320x320_tiny.onnx" --input "$in" --output "$out/s$i" --no-draw --jobs 2 \
+           --shard $i/2 --json-lines "$out/s$i.jsonl" 2>/dev/null || fail "shard $i/2"
+  done
+  cat "$out/s0.jsonl" "$out/s1.jsonl" | grep -o '^{"image": "[^"]*"' | sort >"$out/shards"
+  grep -o '^{"image": "[^"]*"' "$out/all.jsonl" | sort >"$out/whole"
+  cmp -s "$out/shards" "$out/whole" || fail "shards 0/2 + 1/2 are not the whole folder once"
+  [ "$(wc -l <"$out/s0.jsonl")" -gt 0 ] && [ "$(wc -l <"$out/s1.jsonl")" -gt 0 ] || fail "an empty shard"
+  check_refused "bad shard" mlsd_detect "$cli" --model "$large" --input "$in" --output "$out/x" --shard 2/2
+  check_refused "folder without --output" mlsd_detect "$cli" --model "$large" --input "$in"
+  echo "PASS: folder of $total images: killed after $before, resumed to one line each; shards cover it once"
+  ;;
+*) fail "unknown part $what" ;;
+esac

@@ -1,0 +1,335 @@
+// mlsd_detect's folder mode (see detect_folder.hpp and mlsd_detect --help).
+//
+// Guarantees, for runs that are killed and restarted:
+// - every output file is written under a temporary name and renamed into place, so an output
+//   that exists is complete;
+// - the JSON-lines file gets one line per image, appended after the image's files are in place;
+//   on restart a partial last line (a kill mid-write) is cut off and images that have their line
+//   and their files are skipped, so each image ends with exactly one line.
+
+#include "detect_folder.hpp"
+#include "sample_utils.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/core/utils/filesystem.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <mutex>
+#include <set>
+#include <thread>
+#include <vector>
+
+namespace sample {
+
+namespace {
+
+const char* kTempSuffix = ".mlsd-partial";
+
+bool hasImageExtension(const std::string& path)
+{
+    const size_t dot = path.rfind('.');
+    if (dot == std::string::npos)
+        return false;
+    std::string ext = path.substr(dot + 1);
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return ext == "jpg" || ext == "jpeg" || ext == "png" || ext == "webp" || ext == "bmp";
+}
+
+bool endsWith(const std::string& s, const std::string& tail)
+{
+    return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// Writes @p bytes to @p path through a temporary file in the same folder and a rename.
+bool writeAtomically(const std::string& path, const std::vector<uchar>& bytes)
+{
+    const std::string tmp = path + kTempSuffix;
+    {
+        std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+        f.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+        f.close();
+        if (!f)
+            return false;
+    }
+    return std::rename(tmp.c_str(), path.c_str()) == 0;
+}
+
+// The value of "image" in a JSON line this tool wrote, or "" when the line is not one of ours.
+std::string imageOfLine(const std::string& line)
+{
+    const std::string head = "{\"image\": \"";
+    if (line.compare(0, head.size(), head) != 0 || line.empty() || line.back() != '}')
+        return "";
+    std::string v;
+    for (size_t i = head.size(); i < line.size(); i++)
+    {
+        const char c = line[i];
+        if (c == '"')
+            return v;
+        if (c == '\\' && i + 1 < line.size())
+        {
+            const char e = line[++i];
+            if (e == 'u' && i + 4 < line.size())
+            {
+                v += char(std::strtol(line.substr(i + 1, 4).c_str(), nullptr, 16));
+                i += 4;
+            }
+            else
+                v += e;
+        }
+        else
+            v += c;
+    }
+    return "";
+}
+
+// Reads the JSON-lines file of an earlier run: the images it holds; a partial last line is cut off.
+std::set<std::string> resumeJsonLines(const std::string& path)
+{
+    std::set<std::string> done;
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        return done;
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    const size_t complete = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
+    size_t start = 0;
+    while (start < complete)
+    {
+        const size_t end = text.find('\n', start);
+        const std::string image = imageOfLine(text.substr(start, end - start));
+        if (!image.empty())
+            done.insert(image);
+        start = end + 1;
+    }
+    if (complete < text.size())
+    {
+        std::fprintf(stderr, "%s: %s: dropping a partial last line (%zu bytes) left by an interrupted run\n",
+                     toolName().c_str(), path.c_str(), text.size() - complete);
+        std::ofstream out(path, std::ios::binary | std::ios::trunc);
+        out.write(text.data(), std::streamsize(complete));
+        if (!out)
+            die("cannot rewrite '" + path + "'");
+    }
+    return done;
+}
+
+std::string formatEta(double seconds)
+{
+    char buf[32];
+    const long s = long(seconds + 0.5);
+    if (s >= 3600)
+        std::snprintf(buf, sizeof(buf), "%ldh%02ldm", s / 3600, (s / 60) % 60);
+    else
+        std::snprintf(buf, sizeof(buf), "%ldm%02lds", s / 60, s % 60);
+    return buf;
+}
+
+} // namespace
+
+int runFolder(const FolderJob& job)
+{
+    using Clock = std::chrono::steady_clock;
+    // The image list: every file below the input folder with an image extension, sorted so that
+    // every run and every shard sees the same order; the output folder (and our temporary files)
+    // are left out when they sit inside the input folder.
+    std::vector<cv::String> all;
+    cv::utils::fs::glob_relative(job.inputDir, "", all, true, false);
+    std::sort(all.begin(), all.end());
+    const std::string outCanon = cv::utils::fs::canonical(job.outputDir);
+    const std::string inCanon = cv::utils::fs::canonical(job.inputDir);
+    std::vector<std::string> images;
+    size_t ignored = 0;
+    for (const cv::String& rel : all)
+    {
+        const std::string full = cv::utils::fs::join(inCanon, rel);
+        if (full.compare(0, outCanon.size() + 1, outCanon + "/") == 0)
+            continue;
+        if (!hasImageExtension(rel))
+        {
+            ignored++;
+            continue;
+        }
+        images.push_back(rel);
+    }
+    std::vector<std::string> mine;
+    for (size_t k = 0; k < images.size(); k++)
+        if (int(k % size_t(job.shardCount)) == job.shardIndex)
+            mine.push_back(images[k]);
+
+    std::set<std::string> done;
+    FILE* jsonl = nullptr;
+    if (!job.jsonLines.empty())
+    {
+        done = resumeJsonLines(job.jsonLines);
+        jsonl = std::fopen(job.jsonLines.c_str(), "ab");
+        if (!jsonl)
+            die("cannot open '" + job.jsonLines + "' for appending");
+    }
+
+    auto outputsOf = [&job](const std::string& rel) {
+        std::vector<std::string> o;
+        const std::string base = cv::utils::fs::join(job.outputDir, rel);
+        if (job.draw) o.push_back(base + ".segments.png");
+        if (job.lineMap) o.push_back(base + ".linemap.png");
+        return o;
+    };
+    // Resuming: what is complete is skipped (outputs exist only complete, see the top of the file).
+    std::vector<std::string> todo;
+    size_t skipped = 0;
+    for (const std::string& rel : mine)
+    {
+        bool complete = !jsonl || done.count(rel);
+        for (const std::string& o : outputsOf(rel))
+        {
+            complete = complete && cv::utils::fs::exists(o);
+            if (cv::utils::fs::exists(o + kTempSuffix))
+                std::remove((o + kTempSuffix).c_str());  // left by an interrupted run
+        }
+        if (complete)
+            skipped++;
+        else
+            todo.push_back(rel);
+    }
+    std::fprintf(stderr, "%s: %zu images below %s (shard %d/%d: %zu), %zu already done, %zu to do, %d jobs%s\n",
+                 toolName().c_str(), images.size(), job.inputDir.c_str(), job.shardIndex, job.shardCount, mine.size(),
+                 skipped, todo.size(), job.jobs, ignored ? (", " + std::to_string(ignored) + " other files ignored").c_str() : "");
+
+    std::atomic<size_t> next(0);
+    std::atomic<size_t> processed(0), unreadable(0);
+    std::atomic<bool> failed(false);
+    std::mutex outMutex;  // the JSON-lines file and stderr
+    std::string failure;
+    const Clock::time_point start = Clock::now();
+    Clock::time_point lastReport = start;
+
+    auto report = [&](bool last) {
+        // Called with outMutex held.
+        const Clock::time_point now = Clock::now();
+        if (!last && now - lastReport < std::chrono::seconds(1))
+            return;
+        lastReport = now;
+        const double secs = std::chrono::duration<double>(now - start).count();
+        const size_t n = processed + unreadable;
+        const double rate = secs > 0 ? processed / secs : 0;
+        std::fprintf(stderr, "%s: %zu/%zu images, %.2f images/s, ETA %s, %zu unreadable\n", toolName().c_str(), n,
+                     todo.size(), rate, rate > 0 ? formatEta((todo.size() - n) / rate).c_str() : "-", size_t(unreadable));
+    };
+
+    auto worker = [&]() {
+        cv::Ptr<cv::mlsd::LineSegmentDetector> lsd;
+        try
+        {
+            lsd = cv::mlsd::createLineSegmentDetector(job.model, job.params);
+        }
+        catch (const cv::Exception& e)
+        {
+            std::lock_guard<std::mutex> lock(outMutex);
+            failed = true;
+            failure = e.err;
+            return;
+        }
+        cv::mlsd::LineSegmentDetector::Params params = job.params;
+        for (size_t k; !failed && (k = next++) < todo.size();)
+        {
+            const std::string& rel = todo[k];
+            const std::string path = cv::utils::fs::join(job.inputDir, rel);
+            cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+            if (image.empty())
+            {
+                std::lock_guard<std::mutex> lock(outMutex);
+                unreadable++;
+                std::fprintf(stderr, "%s: cannot read image '%s' (skipped)\n", toolName().c_str(), path.c_str());
+                continue;
+            }
+            std::string line;
+            try
+            {
+                if (job.controlNetSize)
+                {
+                    params.inputSize = cv::mlsd::controlNetInputSize(image.size());
+                    lsd->setParams(params);
+                }
+                std::vector<cv::Vec4f> lines;
+                std::vector<float> scores;
+                lsd->detectWithScores(image, lines, scores);
+                std::vector<std::vector<cv::Point>> squares;
+                std::vector<float> squareScores;
+                if (job.squares)
+                    lsd->detectSquares(image, squares, squareScores);
+
+                const std::vector<std::string> outs = outputsOf(rel);
+                size_t o = 0;
+                std::vector<uchar> bytes;
+                if (job.draw)
+                {
+                    cv::Mat canvas = image.clone();
+                    lsd->drawSegments(canvas, lines);
+                    drawSquares(canvas, squares, 1);
+                    cv::imencode(".png", canvas, bytes);
+                    cv::utils::fs::createDirectories(cv::utils::fs::getParent(outs[o]));
+                    if (!writeAtomically(outs[o++], bytes))
+                        throw std::runtime_error("cannot write '" + outs[o - 1] + "'");
+                }
+                if (job.lineMap)
+                {
+                    cv::Mat map;
+                    cv::mlsd::drawLineMap(image.size(), lines, map);
+                    cv::imencode(".png", map, bytes);
+                    cv::utils::fs::createDirectories(cv::utils::fs::getParent(outs[o]));
+                    if (!writeAtomically(outs[o++], bytes))
+                        throw std::runtime_error("cannot write '" + outs[o - 1] + "'");
+                }
+                if (jsonl && !done.count(rel))
+                {
+                    line = "{\"image\": " + jsonString(rel) + ", \"width\": " + std::to_string(image.cols) +
+                           ", \"height\": " + std::to_string(image.rows) + ", " + linesJson(lines, scores, true);
+                    if (job.squares)
+                        line += ", " + squaresJson(squares, squareScores);
+                    line += "}\n";
+                }
+            }
+            catch (const std::exception& e)
+            {
+                std::lock_guard<std::mutex> lock(outMutex);
+                failed = true;
+                failure = path + ": " + e.what();
+                return;
+            }
+            std::lock_guard<std::mutex> lock(outMutex);
+            if (!line.empty())
+            {
+                // One write per line, flushed at once: a kill leaves at most the last line partial.
+                if (std::fwrite(line.data(), 1, line.size(), jsonl) != line.size() || std::fflush(jsonl) != 0)
+                {
+                    failed = true;
+                    failure = "writing '" + job.jsonLines + "' failed";
+                    return;
+                }
+            }
+            processed++;
+            report(false);
+        }
+    };
+
+    std::vector<std::thread> threads;
+    for (int t = 0; t < job.jobs; t++)
+        threads.emplace_back(worker);
+    for (std::thread& t : threads)
+        t.join();
+    if (jsonl)
+        std::fclose(jsonl);
+    if (failed)
+        die(failure);
+    report(true);
+    std::fprintf(stderr, "%s: done: %zu processed, %zu skipped as complete, %zu unreadable\n", toolName().c_str(),
+                 size_t(processed), skipped, size_t(unreadable));
+    return 0;
+}
+
+} // namespace sample

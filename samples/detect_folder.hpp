@@ -1,0 +1,33 @@
+// mlsd_detect's folder mode: a folder tree of images through N detectors, resumable and shardable.
+
+#ifndef MLSD_DETECT_FOLDER_HPP
+#define MLSD_DETECT_FOLDER_HPP
+
+#include <opencv2/mlsd.hpp>
+
+#include <string>
+
+namespace sample {
+
+//! What one run of the folder mode does (set from mlsd_detect's flags).
+struct FolderJob
+{
+    std::string model;
+    std::string inputDir, outputDir;
+    std::string jsonLines;           //!< append one JSON line per image here ("" = none)
+    int jobs = 1;                    //!< detectors, one thread each
+    int shardIndex = 0, shardCount = 1;  //!< take every shardCount-th image, starting at shardIndex
+    bool draw = true;                //!< write <rel>.segments.png (segments drawn on the image)
+    bool lineMap = false;            //!< write <rel>.linemap.png (cv::mlsd::drawLineMap)
+    bool squares = false;            //!< also the box mode: its best square drawn, all in the JSON line
+    bool controlNetSize = false;     //!< each image's input size from cv::mlsd::controlNetInputSize
+    cv::mlsd::LineSegmentDetector::Params params;
+};
+
+//! Runs @p job; returns the process exit code (0 also when some files could not be read: those
+//! are reported on stderr and counted; 1 when an output cannot be written).
+int runFolder(const FolderJob& job);
+
+} // namespace sample
+
+#endif

@@ -1,0 +1,137 @@
+// mlsd_scan: a document / screen scanner on M-LSD's box mode. Finds the best quadrilateral
+// (cv::mlsd::LineSegmentDetector::detectSquares, the official pred_squares), and rectifies it with
+// a perspective warp.
+//
+//   mlsd_scan --model M.onnx --input IMG --output OUT.png [--size WxH] [--corners out.png] [--threads T]
+//
+// Exit 0 with the rectified image written; 1 with a one-line message when no quadrilateral is
+// found or the input is bad; 2 for bad usage.
+
+#include <opencv2/mlsd.hpp>
+#include "sample_utils.hpp"
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/core/utils/logger.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using sample::die;
+
+const char* kUsage =
+    "usage: mlsd_scan --model M.onnx --input IMG --output OUT.png [--size WxH] [--corners out.png] [--threads T]\n"
+    "  --model M     M-LSD ONNX model (the box mode was tuned on the 512 models: mlsd_512x512_large.onnx)\n"
+    "  --input IMG   photo of a document, screen, board, ...\n"
+    "  --output P    the rectified quadrilateral\n"
+    "  --size WxH    output size (default: from the quadrilateral's side lengths)\n"
+    "  --corners P   also write the photo with the quadrilateral drawn\n"
+    "  --threads T   cv::setNumThreads(T)\n";
+
+double dist(cv::Point2f a, cv::Point2f b)
+{
+    return std::hypot(a.x - b.x, a.y - b.y);
+}
+
+// Top-left, top-right, bottom-right, bottom-left by position (smallest x + y is top-left, ...);
+// the box mode's own order is this already for the quadrilaterals it builds, but a strongly
+// rotated one may start elsewhere. Keeps @p q when the rule does not give four distinct corners.
+std::vector<cv::Point2f> orderCorners(const std::vector<cv::Point>& q)
+{
+    int tl = 0, br = 0, tr = 0, bl = 0;
+    for (int k = 1; k < 4; k++)
+    {
+        if (q[k].x + q[k].y < q[tl].x + q[tl].y) tl = k;
+        if (q[k].x + q[k].y > q[br].x + q[br].y) br = k;
+        if (q[k].y - q[k].x < q[tr].y - q[tr].x) tr = k;
+        if (q[k].y - q[k].x > q[bl].y - q[bl].x) bl = k;
+    }
+    const int idx[4] = {tl, tr, br, bl};
+    bool distinct = true;
+    for (int a = 0; a < 4; a++)
+        for (int b = a + 1; b < 4; b++)
+            distinct = distinct && idx[a] != idx[b];
+    std::vector<cv::Point2f> r;
+    for (int k = 0; k < 4; k++)
+        r.push_back(cv::Point2f(q[distinct ? idx[k] : k]));
+    return r;
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    sample::toolName() = "mlsd_scan";
+    std::string model, input, output, corners;
+    cv::Size size;
+    int threads = -1;
+    sample::Args args(argc, argv);
+    while (args.next())
+    {
+        const std::string& a = args.flag();
+        if (a == "--model") model = args.value();
+        else if (a == "--input") input = args.value();
+        else if (a == "--output") output = args.value();
+        else if (a == "--corners") corners = args.value();
+        else if (a == "--threads") threads = int(args.number());
+        else if (a == "--size")
+        {
+            const std::string v = args.value();
+            int w = 0, h = 0;
+            char tail = 0;
+            if (std::sscanf(v.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 1 || h < 1 || w > 16384 || h > 16384)
+                die("bad value '" + v + "' for --size (expected WxH, 1..16384 each)", 2);
+            size = cv::Size(w, h);
+        }
+        else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
+        else die("unknown argument '" + a + "' (see --help)", 2);
+    }
+    if (model.empty() || input.empty() || output.empty())
+        die("--model, --input and --output are required (see --help)", 2);
+
+    try
+    {
+        cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+        if (threads >= 0)
+            cv::setNumThreads(threads);
+        cv::Mat image = cv::imread(input, cv::IMREAD_COLOR);
+        if (image.empty())
+            die("cannot read image '" + input + "'");
+        cv::Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(model);
+        std::vector<std::vector<cv::Point>> squares;
+        std::vector<float> scores;
+        lsd->detectSquares(image, squares, scores);
+        if (squares.empty())
+            die("no quadrilateral found in '" + input + "'");
+
+        const std::vector<cv::Point2f> q = orderCorners(squares[0]);
+        if (size == cv::Size())
+            size = cv::Size(std::max(1, int(std::lround(std::max(dist(q[0], q[1]), dist(q[3], q[2]))))),
+                            std::max(1, int(std::lround(std::max(dist(q[0], q[3]), dist(q[1], q[2]))))));
+        const std::vector<cv::Point2f> target = {cv::Point2f(0, 0), cv::Point2f(float(size.width), 0),
+                                                 cv::Point2f(float(size.width), float(size.height)),
+                                                 cv::Point2f(0, float(size.height))};
+        cv::Mat warped;
+        cv::warpPerspective(image, warped, cv::getPerspectiveTransform(q, target), size, cv::INTER_LINEAR,
+                            cv::BORDER_REPLICATE);
+        if (!cv::imwrite(output, warped))
+            die("cannot write '" + output + "'");
+        if (!corners.empty())
+        {
+            cv::Mat canvas = image.clone();
+            sample::drawSquares(canvas, squares, 1);
+            if (!cv::imwrite(corners, canvas))
+                die("cannot write '" + corners + "'");
+        }
+        std::printf("quadrilateral (%d, %d) (%d, %d) (%d, %d) (%d, %d), score %.4f (best of %zu) -> %s (%dx%d)\n",
+                    int(q[0].x), int(q[0].y), int(q[1].x), int(q[1].y), int(q[2].x), int(q[2].y), int(q[3].x),
+                    int(q[3].y), scores[0], squares.size(), output.c_str(), size.width, size.height);
+    }
+    catch (const cv::Exception& e)
+    {
+        die(e.err);
+    }
+    return 0;
+}
