@@ -230,7 +230,11 @@ int main(int argc, char** argv)
                       << (squares.empty() ? std::string() : std::to_string(squareScores[0])) << std::endl;
         std::cout << lines.size() << " segments in " << input << " (" << image.cols << "x" << image.rows << ") with "
                   << model << " (" << lsd->getModelVariant() << ", " << lsd->getInputSize().width << "x"
-                  << lsd->getInputSize().height << " input)" << std::endl;
+                  << lsd->getInputSize().height << " input"
+                  << (params.inputSize != cv::Size() && params.inputSize != lsd->getInputSize()
+                          ? ", run at " + std::to_string(params.inputSize.width) + "x" + std::to_string(params.inputSize.height)
+                          : std::string())
+                  << ")" << std::endl;
 
         if (repeat > 0)
         {

@@ -28,6 +28,20 @@ run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --length 
 run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --length 40 --output "$out/home_length_40.jpg"
 run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --topk 20 --output "$out/home_topk_20.jpg"
 
+# Tutorial: the use cases (box mode, document scanning, ControlNet line maps, folders).
+run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$img/board.jpg" --squares --top-squares 3 \
+    --output "$out/board_squares.jpg"
+run "$b/mlsd_scan" --model "$m/mlsd_512x512_large.onnx" --input "$img/sudoku.png" --output "$out/sudoku_scan.jpg" \
+    --corners "$out/sudoku_corners.jpg"
+run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$img/building.jpg" --preset controlnet --aspect \
+    --line-map "$out/building_line_map.png"
+folder=$(mktemp -d)
+mkdir -p "$folder/in"; cp "$img/home.jpg" "$img/building.jpg" "$img/board.jpg" "$folder/in/"
+run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$folder/in" --output "$folder/out" --jobs 2 \
+    --line-map --no-draw --json-lines "$folder/lines.jsonl" --preset controlnet --aspect
+cp "$folder/out/home.jpg.linemap.png" "$out/folder_home_line_map.png"
+rm -rf "$folder"
+
 # Tutorial: choosing a model (speed and segment counts on the shared images).
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 run "$b/compare_lsd" --models "$m/mlsd_320x320_tiny.onnx,$m/mlsd_320x320_large.onnx,$m/mlsd_512x512_tiny.onnx,$m/mlsd_512x512_large.onnx" \

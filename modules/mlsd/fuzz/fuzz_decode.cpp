@@ -1,8 +1,10 @@
-// libFuzzer target: cv::mlsd::decodeSegments on arbitrary maps (NaN, infinities, huge values)
-// and settings. Segments must be finite, within the image when clipping is on, best first.
+// libFuzzer target: cv::mlsd::decodeSegments and decodeSquares on arbitrary maps (NaN,
+// infinities, huge values) and settings. Segments must be finite, within the image when clipping
+// is on, best first; squares have four corners and a score each.
 
 #include "opencv2/mlsd.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -52,6 +54,26 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     }
     if (lines.size() != scores.size() || int(lines.size()) > params.topK)
         std::abort();
+    cv::mlsd::SquareParams sp;
+    sp.scoreThreshold = std::min(std::max(params.scoreThreshold, 0.f), 1.f);
+    sp.topK = std::max(1, std::min(params.topK, 1000));
+    sp.outsideRatio = float(flags >> 4) / 8.f;
+    sp.insideRatio = float(flags & 15) / 8.f;
+    std::vector<std::vector<cv::Point>> squares;
+    std::vector<float> squareScores;
+    try
+    {
+        cv::mlsd::decodeSquares(maps, input, image, sp, squares, squareScores);
+    }
+    catch (const cv::Exception&)
+    {
+        std::abort();  // the sizes were accepted by decodeSegments, the parameters are in range
+    }
+    if (squares.size() != squareScores.size())
+        std::abort();
+    for (const std::vector<cv::Point>& q : squares)
+        if (q.size() != 4)
+            std::abort();
     for (size_t i = 0; i < lines.size(); i++)
     {
         for (int k = 0; k < 4; k++)

@@ -61,8 +61,9 @@ struct Seg
 
 struct Corner
 {
-    int x, y;  // the intersection, truncated
-    int i, j;  // the two merged lines, i < j
+    int x, y;             // the intersection, truncated
+    int i, j;             // the two merged lines, i < j
+    Vec2d toFirst, toSecond;  // its distances to line i's and line j's ends, nearer first
 };
 
 // NumPy's float64 -> int32 cast on x86: truncation, and INT_MIN ("integer indefinite") for NaN and
@@ -204,21 +205,16 @@ std::vector<Seg> mergeSegments(const std::vector<Seg>& segs)
     return merged;
 }
 
-// Step 3 and 4's shared geometry of a pair of merged lines (i < j).
-struct PairGeometry
+// The merged lines as step 3 and 4 see them: ax + by = c, length, centre.
+struct LineGeometry
 {
-    const std::vector<Seg>& lines;
-    std::vector<double> length;
-    std::vector<Point2d> centre;
     int n;
-    std::vector<Point> inter;           // n x n, [i * n + j]
-    std::vector<Vec2d> toFirst, toSecond;  // sorted distances of inter(i, j) to line i's / j's ends
+    std::vector<double> a, b, c, length;
+    std::vector<Point2d> centre;
+    const std::vector<Seg>& lines;
 
-    explicit PairGeometry(const std::vector<Seg>& l) : lines(l), n(int(l.size()))
+    explicit LineGeometry(const std::vector<Seg>& l) : n(int(l.size())), a(n), b(n), c(n), length(n), centre(n), lines(l)
     {
-        length.resize(n);
-        centre.resize(n);
-        std::vector<double> a(n), b(n), c(n);
         for (int k = 0; k < n; k++)
         {
             const Seg& s = l[k];
@@ -229,24 +225,21 @@ struct PairGeometry
             b[k] = -dx;
             c[k] = a[k] * s.x1 + b[k] * s.y1;
         }
-        inter.resize(size_t(n) * n);
-        toFirst.resize(size_t(n) * n);
-        toSecond.resize(size_t(n) * n);
-        for (int i = 0; i < n; i++)
-            for (int j = i + 1; j < n; j++)
-            {
-                const double det = a[i] * b[j] - a[j] * b[i];
-                const double iy = (a[i] * c[j] - a[j] * c[i]) / (det + 1e-10);
-                const double ix = (c[i] * b[j] - c[j] * b[i]) / (det + 1e-10);
-                const Point p(truncToInt(ix), truncToInt(iy));
-                inter[i * n + j] = p;
-                toFirst[i * n + j] = endDistances(p, l[i]);
-                toSecond[i * n + j] = endDistances(p, l[j]);
-            }
     }
 
-    static Vec2d endDistances(Point p, const Seg& s)
+    // The official intersection: Cramer's rule with 1e-10 added to the determinant, truncated.
+    Point intersection(int i, int j) const
     {
+        const double det = a[i] * b[j] - a[j] * b[i];
+        const double iy = (a[i] * c[j] - a[j] * c[i]) / (det + 1e-10);
+        const double ix = (c[i] * b[j] - c[j] * b[i]) / (det + 1e-10);
+        return Point(truncToInt(ix), truncToInt(iy));
+    }
+
+    // Distances of @p p to line @p k's two ends, nearer first.
+    Vec2d endDistances(Point p, int k) const
+    {
+        const Seg& s = lines[k];
         // sqrt of the sum of squares, as NumPy: hypot() can differ in the last bit, and the
         // distances are compared with the lines' lengths.
         const double d1 = std::sqrt((p.x - s.x1) * (p.x - s.x1) + (p.y - s.y1) * (p.y - s.y1));
@@ -256,7 +249,7 @@ struct PairGeometry
 };
 
 // Step 3: corner candidates, by class 0..3 (top-left, top-right, bottom-right, bottom-left).
-void findCorners(const PairGeometry& g, const SquareParams& p, std::vector<Corner> byClass[4],
+void findCorners(const LineGeometry& g, const SquareParams& p, std::vector<Corner> byClass[4],
                  std::vector<Point>& candidates)
 {
     // An intersection near a line's end: beyond the end by at most outsideRatio of its length,
@@ -268,7 +261,7 @@ void findCorners(const PairGeometry& g, const SquareParams& p, std::vector<Corne
     for (int i = 0; i < n; i++)
         for (int j = i + 1; j < n; j++)
         {
-            const Point q = g.inter[i * n + j];
+            const Point q = g.intersection(i, j);
             // Directions from the corner to the two lines' centres, in [0, 360).
             double d1 = degrees(g.centre[i].y - q.y, g.centre[i].x - q.x);
             double d2 = degrees(g.centre[j].y - q.y, g.centre[j].x - q.x);
@@ -279,7 +272,8 @@ void findCorners(const PairGeometry& g, const SquareParams& p, std::vector<Corne
                 diff = 360 - diff;
             if (!(diff > 60 && diff < 120))
                 continue;
-            if (!nearEnd(g.toFirst[i * n + j], g.length[i]) || !nearEnd(g.toSecond[i * n + j], g.length[j]))
+            const Vec2d toFirst = g.endDistances(q, i), toSecond = g.endDistances(q, j);
+            if (!nearEnd(toFirst, g.length[i]) || !nearEnd(toSecond, g.length[j]))
                 continue;
             const double lo = std::min(d1, d2), hi = std::max(d1, d2);
             int cls;
@@ -293,7 +287,7 @@ void findCorners(const PairGeometry& g, const SquareParams& p, std::vector<Corne
                 cls = 3;
             else
                 continue;
-            byClass[cls].push_back(Corner{q.x, q.y, i, j});
+            byClass[cls].push_back(Corner{q.x, q.y, i, j, toFirst, toSecond});
             candidates.push_back(q);
         }
 }
@@ -364,7 +358,7 @@ std::vector<Square> chainCorners(const std::vector<Corner> byClass[4], int nLine
 
 // Step 4b: the official score of each chain.
 std::vector<double> scoreSquares(const std::vector<Square>& squares, const std::vector<Corner> byClass[4],
-                                 const PairGeometry& g, const SquareParams& p, Size mapSize)
+                                 const LineGeometry& g, const SquareParams& p, Size mapSize)
 {
     const size_t ns = squares.size();
     std::vector<double> overlap(ns), degree(ns), length(ns), area(ns);
@@ -385,7 +379,7 @@ std::vector<double> scoreSquares(const std::vector<Square>& squares, const std::
             double len = g.length[line], coverTerm = len, periTerm = len;
             for (const Corner* end : {c[k], c[(k + 1) % 4]})
             {
-                const Vec2d& dist = (line == end->i ? g.toFirst : g.toSecond)[end->i * g.n + end->j];
+                const Vec2d& dist = line == end->i ? end->toFirst : end->toSecond;
                 const bool outside = dist[1] > len;
                 coverTerm += (outside ? 0 : -1) * dist[0];
                 periTerm += (outside ? 1 : -1) * dist[0];
@@ -468,7 +462,7 @@ void decodeSquares(InputArray _maps, Size inputSize, Size imageSize, const Squar
     const Size mapSize(maps.size[3], maps.size[2]);
 
     const std::vector<Seg> merged = mergeSegments(mapSegments(maps, params));
-    const PairGeometry geometry(merged);
+    const LineGeometry geometry(merged);
     std::vector<Corner> byClass[4];
     std::vector<Point> candidates;
     findCorners(geometry, params, byClass, candidates);

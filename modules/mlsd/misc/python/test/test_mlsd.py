@@ -41,6 +41,21 @@ class MlsdTest(unittest.TestCase):
         self.assertLessEqual(unmatched(expected, lines), 1)
         self.assertLessEqual(unmatched(lines, expected), 1)
 
+    def test_squares_match_the_official_best_and_line_maps_draw(self):
+        lsd = cv2.mlsd.createLineSegmentDetector(os.path.join(MODELS, "mlsd_512x512_large.onnx"))
+        img = cv2.imread(os.path.join(DATA, "images", "sudoku.png"))
+        squares, scores, merged, corners = lsd.detectSquares(img)
+        ref = json.load(open(os.path.join(DATA, "reference", "mlsd_official_squares.json")))
+        official = np.array(ref["images"]["sudoku.png"]["models"]["512x512_large"]["squares"][0])
+        best = np.array(squares[0]).reshape(4, 2)
+        print("cv2.mlsd: %d squares, best %s, official %s" % (len(squares), best.tolist(), official.tolist()))
+        self.assertLessEqual(np.abs(best - official).max(), 3)
+        lines = lsd.detect(img)[0]
+        m = cv2.mlsd.drawLineMap((img.shape[1], img.shape[0]), lines)
+        self.assertEqual(m.shape, img.shape[:2])
+        self.assertTrue(set(np.unique(m).tolist()) <= {0, 255})
+        self.assertEqual(cv2.mlsd.controlNetInputSize((868, 600)), (768, 512))
+
     def test_bad_model_raises_cv2_error(self):
         with self.assertRaises(cv2.error):
             cv2.mlsd.createLineSegmentDetector("/nonexistent.onnx")
