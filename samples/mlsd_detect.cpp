@@ -14,7 +14,6 @@
 #include "sample_utils.hpp"
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/core/utils/filesystem.hpp>
-#include <opencv2/core/utils/logger.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -158,9 +157,8 @@ int main(int argc, char** argv)
         folder.params = params;
         try
         {
-            cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
             // N detectors in parallel: each one's cv::dnn on one thread unless told otherwise.
-            cv::setNumThreads(threads >= 0 ? threads : (folder.jobs > 1 ? 1 : cv::getNumThreads()));
+            sample::quietOpenCV(threads >= 0 ? threads : (folder.jobs > 1 ? 1 : -1));
             if (!cv::utils::fs::createDirectories(output))
                 die("cannot create output folder '" + output + "'");
             return sample::runFolder(folder);
@@ -177,13 +175,8 @@ int main(int argc, char** argv)
 
     try
     {
-        // Failures are reported in one line below; OpenCV's own warnings would only repeat them.
-        cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-        if (threads >= 0)
-            cv::setNumThreads(threads);
-        cv::Mat image = cv::imread(input, cv::IMREAD_COLOR);
-        if (image.empty())
-            die("cannot read image '" + input + "'");
+        sample::quietOpenCV(threads);
+        cv::Mat image = sample::readImageOrDie(input);
         if (controlNetSize)
             params.inputSize = cv::mlsd::controlNetInputSize(image.size());
         cv::Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(model, params);

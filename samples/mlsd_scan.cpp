@@ -10,7 +10,6 @@
 #include <opencv2/mlsd.hpp>
 #include "sample_utils.hpp"
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/core/utils/logger.hpp>
 
 #include <cstdio>
 #include <iostream>
@@ -93,12 +92,8 @@ int main(int argc, char** argv)
 
     try
     {
-        cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-        if (threads >= 0)
-            cv::setNumThreads(threads);
-        cv::Mat image = cv::imread(input, cv::IMREAD_COLOR);
-        if (image.empty())
-            die("cannot read image '" + input + "'");
+        sample::quietOpenCV(threads);
+        cv::Mat image = sample::readImageOrDie(input);
         cv::Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(model);
         std::vector<std::vector<cv::Point>> squares;
         std::vector<float> scores;

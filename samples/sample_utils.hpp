@@ -5,6 +5,8 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/core/utils/logger.hpp>
 
 #include <cstdio>
 #include <cstdlib>
@@ -30,6 +32,24 @@ inline std::string& toolName()
         line += (c == '\n' || c == '\r') ? ' ' : c;
     std::cerr << toolName() << ": " << line << std::endl;
     std::exit(code);
+}
+
+//! Before a tool's work: OpenCV's own log silenced (failures are reported in one line, its
+//! warnings would only repeat them), and cv::setNumThreads(@p threads) when it is >= 0.
+inline void quietOpenCV(int threads)
+{
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+    if (threads >= 0)
+        cv::setNumThreads(threads);
+}
+
+//! The image at @p path as BGR, or exit with a one-line message.
+inline cv::Mat readImageOrDie(const std::string& path)
+{
+    cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+    if (image.empty())
+        die("cannot read image '" + path + "'");
+    return image;
 }
 
 inline double parseNumber(const std::string& flag, const std::string& v)
