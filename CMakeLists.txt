@@ -46,9 +46,9 @@ endif()
 if(MLSD_BUILD_SAMPLES)
   add_subdirectory(samples)
 endif()
-option(MLSD_BUILD_PERF "Build the benchmarks (perf_mlsd, mlsd_speed)" ON)
+option(MLSD_BUILD_PERF "Build the benchmark tools (tools/: bench_mlsd, mlsd_speed)" ON)
 if(MLSD_BUILD_PERF)
-  add_subdirectory(modules/mlsd/perf)
+  add_subdirectory(tools)
 endif()
 
 # API reference: cmake --build build --target doc (Debian's doxygen). Warnings are errors.

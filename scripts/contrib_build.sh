@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds modules/mlsd inside an OpenCV 4.6 source tree, as opencv_contrib modules are built:
 # OPENCV_EXTRA_MODULES_PATH=<repo>/modules, BUILD_LIST=core,imgproc,imgcodecs,dnn,mlsd,ts,python3,
-# then runs the module's tests there (opencv_test_mlsd, against opencv_ts) and the Python test.
+# then runs the module's tests there (opencv_test_mlsd, against opencv_ts), its perf tests
+# (opencv_perf_mlsd, briefly) and the Python test.
 #   scripts/contrib_build.sh            (after scripts/setup.sh; ccache makes reruns fast)
 # The source is Debian's opencv source package (apt-get source, a deb-src entry is added if
 # missing), kept in .cache/ outside git. protobuf is the system one (BUILD_PROTOBUF=OFF), as
@@ -47,18 +48,20 @@ cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=Release \
   -DWITH_IPP=OFF -DWITH_ADE=OFF -DWITH_LAPACK=OFF -DWITH_EIGEN=OFF -DWITH_FFMPEG=OFF -DWITH_GTK=OFF \
   -DWITH_QUIRC=OFF -DWITH_QT=OFF -DWITH_ITT=OFF -DWITH_OPENEXR=OFF -DWITH_WEBP=OFF -DWITH_TIFF=OFF -DWITH_JASPER=OFF \
   -DWITH_OPENJPEG=OFF -DWITH_IMGCODEC_HDR=OFF -DWITH_IMGCODEC_SUNRASTER=OFF -DWITH_IMGCODEC_PXM=OFF \
-  -DWITH_IMGCODEC_PFM=OFF -DBUILD_TESTS=ON -DBUILD_PERF_TESTS=OFF -DBUILD_EXAMPLES=OFF \
+  -DWITH_IMGCODEC_PFM=OFF -DBUILD_TESTS=ON -DBUILD_PERF_TESTS=ON -DBUILD_EXAMPLES=OFF \
   -DBUILD_opencv_apps=OFF -DBUILD_DOCS=OFF -DBUILD_JAVA=OFF -DBUILD_opencv_python2=OFF \
   -DPYTHON3_EXECUTABLE=/usr/bin/python3 -DOPENCV_SKIP_PYTHON_LOADER=ON >"$build.cmake.log" 2>&1 ||
   { tail -30 "$build.cmake.log"; exit 1; }
 grep -q "mlsd" "$build/modules/CMakeFiles/"* 2>/dev/null || grep -q "To be built:.*mlsd" "$build.cmake.log" ||
   { echo "contrib_build: mlsd is not among the modules to build:"; grep "To be built" "$build.cmake.log"; exit 1; }
 t0=$(date +%s)
-cmake --build "$build" -j "$jobs" --target opencv_test_mlsd opencv_python3
+cmake --build "$build" -j "$jobs" --target opencv_test_mlsd opencv_perf_mlsd opencv_python3
 echo "contrib_build: built in $(( $(date +%s) - t0 )) s"
 
 export MLSD_MODELS_DIR=$models
 "$build/bin/opencv_test_mlsd" --gtest_filter='-Mlsd_Memory.*'
+# OpenCV's perf framework, a few samples each (times are printed, not checked).
+"$build/bin/opencv_perf_mlsd" --perf_min_samples=3 --perf_force_samples=3 --perf_threads=2
 PYTHONPATH=$(dirname "$(find "$build/lib" -name 'cv2*.so' | head -1)") \
   /usr/bin/python3 modules/mlsd/misc/python/test/test_mlsd.py
 echo "contrib_build: passed"

@@ -3,8 +3,10 @@
 #  1. builds everything with clang, AddressSanitizer + UndefinedBehaviorSanitizer (LeakSanitizer
 #     included) and the libFuzzer targets, into build-asan/;
 #  2. runs the GoogleTest suite there (the slow dataset evaluations are left to the normal build);
-#  3. runs each fuzz target for FUZZ_SECONDS (default 30), seeded with the released models and the
-#     regression inputs kept in modules/mlsd/fuzz/corpus/, and fails on any crash.
+#  3. runs each fuzz target for FUZZ_SECONDS (default 30), seeded with the regression inputs kept
+#     in modules/mlsd/fuzz/corpus/ and, for the model loader, small graphs made by
+#     modules/mlsd/fuzz/seeds/make_seeds.py (inputs capped at 32 KiB, so that it runs fast; the
+#     released model goes through it once first), and fails on any crash.
 #   scripts/reliability.sh          (after scripts/setup.sh)
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
@@ -42,12 +44,15 @@ for t in model_loader decode; do
   mkdir -p "$corpus/$t"
   cp modules/mlsd/fuzz/corpus/$t/* "$corpus/$t/" 2>/dev/null || true
 done
-cp "$models/mlsd_320x320_tiny.onnx" "$corpus/model_loader/"
+/usr/bin/python3 modules/mlsd/fuzz/seeds/make_seeds.py "$corpus/model_loader" >/dev/null
 head -c 20000 /dev/zero >"$corpus/decode/zeros"
+echo "reliability: the released model through fuzz_model_loader once"
+"$build/modules/mlsd/fuzz/fuzz_model_loader" -rss_limit_mb=4096 "$models/mlsd_320x320_tiny.onnx" 2>&1 | tail -1
+declare -A max_len=([model_loader]=32768 [decode]=3000000)
 for t in model_loader decode; do
   rm -f "$build"/crash_${t}_*
   echo "reliability: fuzzing $t for ${seconds}s"
-  "$build/modules/mlsd/fuzz/fuzz_$t" -max_total_time="$seconds" -max_len=3000000 -rss_limit_mb=4096 \
+  "$build/modules/mlsd/fuzz/fuzz_$t" -max_total_time="$seconds" -max_len="${max_len[$t]}" -rss_limit_mb=4096 \
     -timeout=60 -print_final_stats=1 -artifact_prefix="$build/crash_${t}_" "$corpus/$t" 2>&1 |
     grep -E "^(#[0-9]+ +DONE|stat::number_of_executed_units|stat::average_exec_per_sec|==[0-9]+==ERROR|SUMMARY|INFO: Running with)" || true
   # libFuzzer exits non-zero and leaves crash_* files on a finding.

@@ -16,7 +16,7 @@ if [ ! -d "$ort_dir/node_modules/onnxruntime-node" ]; then
   (cd "$ort_dir" && npm install --silent --ignore-scripts --no-audit --no-fund onnxruntime-node@1.30.0 >/dev/null)
 fi
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-MLSD_MODELS_DIR=$models "$build/modules/mlsd/perf/mlsd_speed" --threads "$threads" --runs "$runs" --image "$image" \
+MLSD_MODELS_DIR=$models "$build/tools/mlsd_speed" --threads "$threads" --runs "$runs" --image "$image" \
   --dump-dir "$tmp" >"$tmp/ours.txt"
 for key in 320x320_tiny 320x320_large 512x512_tiny 512x512_large; do
   s=${key%%x*}
@@ -32,7 +32,7 @@ awk -v threads="$threads" -v runs="$runs" -v image="$image" '
   $1 == "lsd" { lsd = $2 } $1 == "fld" { fld = $2 }
   $1 == "aspect" { na++; ak[na] = $2; ain[na] = $3; asq[na] = $4; aar[na] = $5; an1[na] = $6; an2[na] = $7; af[na] = $8 }
   END {
-    printf "Image %s, %d threads, median of %d runs; FMA peak measured %.0f GFLOP/s; custom convolution kernel: %s.\n\n", image, threads, runs, peak, kernel
+    printf "Image %s, %d threads, median of %d runs; FMA peak measured %.0f GFLOP/s; fast convolution kernel: %s.\n\n", image, threads, runs, peak, kernel
     print "| model | GFLOP | ours detect() ms | pre / net / decode ms | stock cv::dnn net ms | ONNX Runtime ms | ours/ORT (detect) | ours/ORT (network) | ours GFLOP/s (% peak) | ORT GFLOP/s (% peak) |"
     print "|---|---|---|---|---|---|---|---|---|---|"
     for (i = 1; i <= n; i++) {

@@ -24,7 +24,7 @@ from .official import load_official_onnx
 
 def _opencv_importable(model):
     """The official graph with the constructs OpenCV 4.6 cannot import rewritten (see the C++
-    module's graph_normalization.cpp) and the 16-map tensor added as an output."""
+    module's graph/importer_rewrites.cpp) and the 16-map tensor added as an output."""
     g = model.graph
     consts = {i.name: numpy_helper.to_array(i) for i in g.initializer}
     keep = []

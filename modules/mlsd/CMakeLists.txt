@@ -1,16 +1,16 @@
 set(the_description "M-LSD: deep line segment detection through cv::dnn")
 
-# The custom 3x3 convolution kernel (src/conv_layer.cpp) is built once per instruction set,
-# each file with its own flags, and picked at run time; a compiler without the flags builds the
-# files empty and the stock cv::dnn convolution runs.
+# The fast convolution kernels (src/layers/fast_convolution_*) are built once per instruction
+# set, each file with its own flags, and picked at run time; a compiler without the flags builds
+# the files empty and the stock cv::dnn convolution runs.
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag("-mavx512f -mfma" MLSD_HAVE_AVX512_FLAGS)
 check_cxx_compiler_flag("-mavx2 -mfma" MLSD_HAVE_AVX2_FLAGS)
 if(MLSD_HAVE_AVX512_FLAGS)
-  set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/src/conv_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
+  set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/src/layers/fast_convolution_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
 endif()
 if(MLSD_HAVE_AVX2_FLAGS)
-  set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/src/conv_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/src/layers/fast_convolution_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 endif()
 
 if(COMMAND ocv_define_module)
@@ -35,12 +35,14 @@ if(COMMAND ocv_define_module)
   if(TARGET opencv_test_${name})
     ocv_target_link_libraries(opencv_test_${name} onnx_proto)
   endif()
+  # OpenCV's perf framework (BUILD_PERF_TESTS=ON): bin/opencv_perf_mlsd from perf/.
+  ocv_add_perf_tests(DEPENDS_ON opencv_imgcodecs)
   return()
 endif()
 
 # Standalone build (top-level CMakeLists.txt): a plain shared library named as the contrib
 # module would be, so that code written against either links the same way.
-file(GLOB mlsd_srcs "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+file(GLOB_RECURSE mlsd_srcs "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
 add_library(opencv_mlsd SHARED ${mlsd_srcs})
 add_library(mlsd::mlsd ALIAS opencv_mlsd)
 target_include_directories(opencv_mlsd

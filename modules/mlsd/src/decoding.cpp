@@ -2,7 +2,7 @@
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 
 // Decoding: where a line is born. The official pred_lines() runs sigmoid + 3x3 max-pool NMS
-// inside the graph and top-K + thresholds in NumPy; graph_normalization.cpp cuts the graph
+// inside the graph and top-K + thresholds in NumPy; graph/importer_rewrites.cpp cuts the graph
 // before the NMS so every layout ends in the raw maps, and the whole decode happens here.
 
 #include "precomp.hpp"
@@ -80,7 +80,8 @@ bool isDuplicate(const Vec4f& m, const std::vector<Vec4f>& kept, float dist)
     return false;
 }
 
-void checkParams(const LineSegmentDetector::Params& p)
+// The decoding fields only: decodeSegments never reads the engine's (input size, backend, ...).
+void checkDecodeParams(const LineSegmentDetector::Params& p)
 {
     if (!(p.scoreThreshold >= 0.f && p.scoreThreshold <= 1.f))
         CV_Error(Error::StsOutOfRange, "mlsd: Params::scoreThreshold must be in [0, 1], got " + std::to_string(p.scoreThreshold));
@@ -88,10 +89,6 @@ void checkParams(const LineSegmentDetector::Params& p)
         CV_Error(Error::StsOutOfRange, "mlsd: Params::lengthThreshold must be finite and >= 0, got " + std::to_string(p.lengthThreshold));
     if (!(p.mergeDistance >= 0.f) || std::isinf(p.mergeDistance))
         CV_Error(Error::StsOutOfRange, "mlsd: Params::mergeDistance must be finite and >= 0, got " + std::to_string(p.mergeDistance));
-    if (p.inputSize != Size() && (p.inputSize.width < 32 || p.inputSize.height < 32 || p.inputSize.width > 4096 ||
-                                  p.inputSize.height > 4096 || p.inputSize.width % 32 || p.inputSize.height % 32))
-        CV_Error(Error::StsOutOfRange, "mlsd: Params::inputSize must be empty (the model's) or multiples of 32 in [32, 4096], got " +
-                                       std::to_string(p.inputSize.width) + "x" + std::to_string(p.inputSize.height));
     if (p.topK < 1 || p.topK > 100000)
         CV_Error(Error::StsOutOfRange, "mlsd: Params::topK must be in [1, 100000], got " + std::to_string(p.topK));
 }
@@ -99,7 +96,14 @@ void checkParams(const LineSegmentDetector::Params& p)
 } // namespace
 
 namespace detail {
-void checkDetectorParams(const LineSegmentDetector::Params& p) { checkParams(p); }
+void checkDetectorParams(const LineSegmentDetector::Params& p)
+{
+    checkDecodeParams(p);
+    if (p.inputSize != Size() && (p.inputSize.width < 32 || p.inputSize.height < 32 || p.inputSize.width > 4096 ||
+                                  p.inputSize.height > 4096 || p.inputSize.width % 32 || p.inputSize.height % 32))
+        CV_Error(Error::StsOutOfRange, "mlsd: Params::inputSize must be empty (the model's) or multiples of 32 in [32, 4096], got " +
+                                       std::to_string(p.inputSize.width) + "x" + std::to_string(p.inputSize.height));
+}
 
 Mat checkOutputMaps(InputArray _maps, const char* caller)
 {
@@ -167,7 +171,7 @@ void decodeSegments(InputArray _maps, Size inputSize, Size imageSize, const Line
                     OutputArray _lines, OutputArray _scores)
 {
     CV_TRACE_FUNCTION();
-    checkParams(params);
+    checkDecodeParams(params);
     Mat maps = detail::checkOutputMaps(_maps, "decodeSegments");
     if (inputSize.width <= 0 || inputSize.height <= 0 || imageSize.width <= 0 || imageSize.height <= 0)
         CV_Error(Error::StsBadArg, "mlsd: decodeSegments needs positive input and image sizes");

@@ -136,13 +136,38 @@ public:
         applyParams(p);
     }
 
-    Size getInputSize() const CV_OVERRIDE { return info.inputSize; }
-    String getModelVariant() const CV_OVERRIDE { return info.variant; }
+    // info changes when setParams() re-imports the model: read under the same lock.
+    Size getInputSize() const CV_OVERRIDE
+    {
+        std::lock_guard<std::mutex> lock(mutex);
+        return info.inputSize;
+    }
+    String getModelVariant() const CV_OVERRIDE
+    {
+        std::lock_guard<std::mutex> lock(mutex);
+        return info.variant;
+    }
+
+    // cv::Algorithm persistence: save() / write() store the Params, read() applies them (the
+    // model file is not part of it: it is what the detector was created with).
+    // A FileStorage key (no dots, unlike Feature2D's names) under which save() writes.
+    String getDefaultName() const CV_OVERRIDE { return "mlsd_LineSegmentDetector"; }
+    void write(FileStorage& fs) const CV_OVERRIDE
+    {
+        writeFormat(fs);
+        getParams().write(fs);
+    }
+    void read(const FileNode& fn) CV_OVERRIDE
+    {
+        Params p = getParams();
+        p.read(fn);
+        setParams(p);
+    }
 
 private:
     void applyParams(const Params& p)
     {
-        const bool route = detail::useCustomConvolution(p);
+        const bool route = detail::useFastConvolution(p);
         if (!configured || route != routed)
         {
             net = detail::loadModelFromBuffer(modelBytes, modelWhat, info, route);

@@ -2,12 +2,18 @@
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 
 // The stages behind cv::mlsd::LineSegmentDetector, one file each (exported for the module's own
-// tests, benchmarks and fuzz targets; not public API):
-//   model_loading.cpp       ONNX file -> normalised graph -> cv::dnn::Net
-//   graph_normalization.cpp the in-memory rewrites that OpenCV 4.6's importer needs
-//   preprocessing.cpp       image -> network input blob
-//   decoding.cpp            network output maps -> segments (public: cv::mlsd::decodeSegments)
-//   line_segment_detector.cpp  the detector that ties them together
+// tests, benchmarks and fuzz targets; not public API). This header speaks of bytes, ModelInfo and
+// cv::dnn::Net only; the ONNX side is graph/graph_rewrites.hpp.
+//   model_loading.cpp            ONNX file -> rewritten graph -> cv::dnn::Net
+//   graph/importer_rewrites.cpp  the in-memory rewrites that OpenCV 4.6's importer needs
+//   graph/speed_rewrites.cpp     the rewrites that make the network faster
+//   graph/onnx_graph.cpp         the ONNX graph helpers those use
+//   layers/fast_convolution_layer.cpp  the custom cv::dnn layer for the dense convolutions
+//   preprocessing.cpp            image -> network input blob
+//   decoding.cpp                 network output maps -> segments (public: cv::mlsd::decodeSegments)
+//   squares.cpp                  network output maps -> boxes (public: cv::mlsd::decodeSquares)
+//   line_map.cpp                 segments -> ControlNet line maps (public: cv::mlsd::drawLineMap)
+//   line_segment_detector.cpp    the detector that ties them together
 
 #ifndef OPENCV_MLSD_STAGES_HPP
 #define OPENCV_MLSD_STAGES_HPP
@@ -15,8 +21,6 @@
 #include "opencv2/mlsd.hpp"
 #include <string>
 #include <vector>
-
-namespace onnx { class ModelProto; class NodeProto; class AttributeProto; }
 
 namespace cv {
 namespace mlsd {
@@ -33,39 +37,25 @@ struct ModelInfo
     std::string outputName;  //!< graph output holding the 16 maps, [1,16,H/2,W/2]
 };
 
-//! Rewrites @p model in place into a graph OpenCV 4.6's ONNX importer maps layer by layer,
-//! with NCHW input [1,C,H,W] and the single output [1,16,H/2,W/2]. Throws cv::Exception
-//! (StsBadArg, naming @p what) when the graph is not one it knows how to treat.
-CV_EXPORTS ModelInfo normalizeGraph(onnx::ModelProto& model, const std::string& what);
-
-//! graph_normalization.cpp: a node's attribute by name (nullptr when absent), and an INTS
-//! attribute's values (@p def when absent); shared by the graph rewrites.
-const onnx::AttributeProto* findAttr(const onnx::NodeProto& node, const char* name);
-std::vector<int64_t> intsAttr(const onnx::NodeProto& node, const char* name, std::vector<int64_t> def);
-
-//! Reads, parses, normalises and imports @p path into a ready cv::dnn::Net; with
-//! @p customConvolution, the dense stride-1 3x3 and 1x1 convolutions go to the module's layer (conv_layer.cpp)
-//! when the CPU allows it.
-CV_EXPORTS dnn::Net loadModel(const std::string& path, ModelInfo& info, bool customConvolution = false);
+//! Reads, parses, rewrites and imports @p path into a ready cv::dnn::Net; with
+//! @p fastConvolution, the dense stride-1 3x3 and 1x1 convolutions go to the module's fast
+//! convolution layer (layers/fast_convolution_layer.cpp) when the CPU allows it.
+CV_EXPORTS dnn::Net loadModel(const std::string& path, ModelInfo& info, bool fastConvolution = false);
 
 //! Same, from bytes already in memory; @p what names them in error messages.
 CV_EXPORTS dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string& what, ModelInfo& info,
-                                        bool customConvolution = false);
+                                        bool fastConvolution = false);
 
 //! The bytes of a model file, with the loader's checks (exists, not empty, plausible size).
 CV_EXPORTS std::vector<uchar> readModelFile(const std::string& path);
 
-//! conv_layer.cpp: renames the graph's dense stride-1 3x3 and 1x1 Conv nodes (and a following
-//! Relu / Clip(0, 6)) to the module's MlsdConv layer, registering it; returns how many. Does
-//! nothing (0) on a CPU without AVX2+FMA or AVX-512.
-CV_EXPORTS int routeConvolutions(onnx::ModelProto& model);
-
-//! Whether the custom convolution kernel runs on this CPU, and its name ("AVX-512", "AVX2", "none").
-CV_EXPORTS bool customConvolutionAvailable();
-CV_EXPORTS const char* customConvolutionKernel();
+//! layers/fast_convolution_layer.cpp: whether the fast convolution runs on this CPU, and its
+//! kernel's name ("AVX-512", "AVX2", "none").
+CV_EXPORTS bool fastConvolutionAvailable();
+CV_EXPORTS const char* fastConvolutionKernel();
 
 //! Params::fastConvolution, with the OpenCV backend on the CPU target and a CPU that has the kernel.
-CV_EXPORTS bool useCustomConvolution(const LineSegmentDetector::Params& p);
+CV_EXPORTS bool useFastConvolution(const LineSegmentDetector::Params& p);
 
 //! decoding.cpp: channels of the 16 output maps that inference reads (the TP maps, official order).
 enum MapChannel { kTpCentre = 7, kTpStartDx = 8, kTpStartDy = 9, kTpEndDx = 10, kTpEndDy = 11 };

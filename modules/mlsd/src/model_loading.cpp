@@ -1,10 +1,12 @@
 // This file is part of the mlsd module, an OpenCV contrib-style module.
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 
-// Model loading: file -> onnx::ModelProto -> normalised graph (graph_normalization.cpp) ->
-// serialised bytes -> cv::dnn::readNetFromONNX(buffer). The model file is never modified.
+// Model loading: file -> onnx::ModelProto -> the importer rewrites (graph/importer_rewrites.cpp)
+// -> the speed rewrites (graph/speed_rewrites.cpp) -> serialised bytes ->
+// cv::dnn::readNetFromONNX(buffer). The model file is never modified.
 
 #include "precomp.hpp"
+#include "graph/graph_rewrites.hpp"
 
 #include <onnx/onnx_pb.h>
 
@@ -39,7 +41,7 @@ std::vector<uchar> readModelFile(const std::string& path)
 }
 
 dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string& what, ModelInfo& info,
-                             bool customConvolution)
+                             bool fastConvolution)
 {
     CV_TRACE_FUNCTION();
     if (bytes.empty())
@@ -55,8 +57,9 @@ dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string&
         CV_Error(Error::StsBadArg, "mlsd: " + what + " is not an ONNX model (it does not parse as onnx.ModelProto)");
 
     info = normalizeGraph(model, what);
-    if (customConvolution)
-        routeConvolutions(model);
+    padIntoConvolution(*model.mutable_graph(), what);
+    if (fastConvolution)
+        routeFastConvolutions(model);
 
     std::string normalised;
     if (!model.SerializeToString(&normalised))
@@ -104,12 +107,12 @@ dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string&
     return net;
 }
 
-dnn::Net loadModel(const std::string& path, ModelInfo& info, bool customConvolution)
+dnn::Net loadModel(const std::string& path, ModelInfo& info, bool fastConvolution)
 {
     CV_TRACE_FUNCTION();
     if (path.empty())
         CV_Error(Error::StsBadArg, "mlsd: the model path is empty");
-    return loadModelFromBuffer(readModelFile(path), "model '" + path + "'", info, customConvolution);
+    return loadModelFromBuffer(readModelFile(path), "model '" + path + "'", info, fastConvolution);
 }
 
 }}} // namespace cv::mlsd::detail

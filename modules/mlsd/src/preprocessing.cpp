@@ -4,7 +4,7 @@
 // Pre-processing, as the official pred_lines(): BGR -> RGB, cv::resize to the network input
 // with INTER_AREA (on 8-bit data, so rounding matches), a fourth channel of ones, floats 0..255.
 // The network itself scales by 1/127.5 and subtracts 1. The blob is written NCHW, the layout
-// the normalised graph takes (graph_normalization.cpp), so no transpose is needed.
+// the normalised graph takes (graph/importer_rewrites.cpp), so no transpose is needed.
 
 #include "precomp.hpp"
 

@@ -9,13 +9,15 @@ target_link_libraries(opencv_test_mlsd PRIVATE opencv_mlsd opencv_imgcodecs onnx
 target_compile_definitions(opencv_test_mlsd PRIVATE
   MLSD_TEST_DATA_DEFAULT="${MLSD_TEST_DATA_PATH}"
   MLSD_MODELS_DEFAULT="${MLSD_MODELS_DIR}")
-gtest_discover_tests(opencv_test_mlsd DISCOVERY_TIMEOUT 60)
+# Labels: `ctest -L unit` runs the module's own GoogleTest suite only; the other checks below are
+# labelled by what they exercise (samples, eval, doc, install, training).
+gtest_discover_tests(opencv_test_mlsd DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
-# The custom convolution's AVX2 kernel too, on a machine that would pick AVX-512 (and the
+# The fast convolution's AVX2 kernel too, on a machine that would pick AVX-512 (and the
 # detector and parity tests once more with it); skipped by the tests where the CPU has neither.
 add_test(NAME Mlsd_FastConvolution.avx2_kernel
          COMMAND opencv_test_mlsd --gtest_filter=*FastConvolution*:*Mlsd_Parity*)
-set_tests_properties(Mlsd_FastConvolution.avx2_kernel PROPERTIES ENVIRONMENT "MLSD_CONV_KERNEL=avx2")
+set_tests_properties(Mlsd_FastConvolution.avx2_kernel PROPERTIES ENVIRONMENT "MLSD_CONV_KERNEL=avx2" LABELS unit)
 
 if(TARGET mlsd_detect)
   add_test(NAME Mlsd_Cli.detect_building
@@ -98,3 +100,25 @@ if(MLSD_SYSTEM_PYTHON)
                      ${CMAKE_SOURCE_DIR} ${MLSD_MODELS_DIR} ${MLSD_TEST_DATA_PATH})
   endif()
 endif()
+
+# The shell checks skip (exit 77) when the test data or models are missing, unless
+# OPENCV_TEST_REQUIRE_DATA=1 (test/require_data.sh), and carry a label each.
+get_property(mlsd_shell_tests DIRECTORY PROPERTY TESTS)
+foreach(t IN LISTS mlsd_shell_tests)
+  string(REGEX MATCH "^Mlsd_[A-Za-z]+" group "${t}")
+  set(label "")
+  if(group STREQUAL "Mlsd_Cli" OR group STREQUAL "Mlsd_Samples" OR group STREQUAL "Mlsd_UseCases")
+    set(label samples)
+  elseif(group STREQUAL "Mlsd_Eval")
+    set(label eval)
+  elseif(group STREQUAL "Mlsd_Doc")
+    set(label doc)
+  elseif(group STREQUAL "Mlsd_Install")
+    set(label install)
+  elseif(group STREQUAL "Mlsd_Training")
+    set(label training)
+  endif()
+  if(label)
+    set_tests_properties(${t} PROPERTIES LABELS ${label} SKIP_RETURN_CODE 77)
+  endif()
+endforeach()

@@ -3,6 +3,7 @@
 # shared image, and refuses bad input with a non-zero exit and a one-line message.
 set -u
 cli=$1; models=${MLSD_MODELS_DIR:-$2}; data=${MLSD_TEST_DATA_PATH:-$3}
+. "$(dirname "$0")/require_data.sh"; require_data "$models/mlsd_320x320_tiny.onnx" "$data/images/building.jpg"
 out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 

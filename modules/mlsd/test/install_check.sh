@@ -4,6 +4,7 @@
 #   install_check.sh BUILD_DIR SOURCE_DIR MODELS_DIR
 set -eu
 build=$1; src=$2; models=${MLSD_MODELS_DIR:-$3}
+. "$(dirname "$0")/require_data.sh"; require_data "$models/mlsd_320x320_tiny.onnx"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
 [ -f "$tmp/prefix/include/opencv4/opencv2/mlsd.hpp" ] || { echo "FAIL: header not installed"; exit 1; }

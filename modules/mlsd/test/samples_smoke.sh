@@ -4,6 +4,7 @@
 #   samples_smoke.sh compare|video SAMPLE SAMPLE_CHECK MODELS_DIR DATA_DIR
 set -u
 what=$1; cli=$2; check=$3; models=${MLSD_MODELS_DIR:-$4}; data=${MLSD_TEST_DATA_PATH:-$5}
+. "$(dirname "$0")/require_data.sh"; require_data "$models/mlsd_320x320_tiny.onnx" "$models/mlsd_512x512_tiny.onnx" "$data/images"
 out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 

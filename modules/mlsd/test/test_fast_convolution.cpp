@@ -1,14 +1,14 @@
 // This file is part of the mlsd module, an OpenCV contrib-style module.
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 
-// The custom convolution layer (src/conv_layer.cpp) against cv::dnn's own convolution on the same
+// The fast convolution layer (src/layers/fast_convolution_layer.cpp) against cv::dnn's own convolution on the same
 // one-layer graphs, and the detector with and without it.
 
 #include "test_precomp.hpp"
-#include "../src/mlsd_stages.hpp"
+#include "../src/graph/graph_rewrites.hpp"
+#include "test_onnx_builder.hpp"
 
 #include <opencv2/dnn.hpp>
-#include <onnx/onnx_pb.h>
 
 namespace opencv_test { namespace {
 
@@ -25,95 +25,43 @@ std::ostream& operator<<(std::ostream& os, const ConvCase& c)
               << (c.residual ? " +x" : "");
 }
 
-void addFloatTensor(onnx::GraphProto* g, const std::string& name, const std::vector<int64_t>& dims, RNG& rng, float scale)
-{
-    onnx::TensorProto* t = g->add_initializer();
-    t->set_name(name);
-    t->set_data_type(onnx::TensorProto::FLOAT);
-    int64_t n = 1;
-    for (int64_t d : dims) { t->add_dims(d); n *= d; }
-    for (int64_t i = 0; i < n; i++) t->add_float_data(rng.uniform(-scale, scale));
-}
-
-void addInts(onnx::NodeProto* n, const char* name, std::vector<int64_t> v)
-{
-    onnx::AttributeProto* a = n->add_attribute();
-    a->set_name(name);
-    a->set_type(onnx::AttributeProto::INTS);
-    for (int64_t x : v) a->add_ints(x);
-}
-
 // x -> Conv (stride 1, "same" padding) [-> Relu | Clip(0, 6)] -> y, random weights and bias.
 onnx::ModelProto convModel(const ConvCase& c, int stride = 1, int group = 1)
 {
+    using namespace onnx_builder;
     RNG rng(12345);
-    onnx::ModelProto m;
-    m.set_ir_version(7);
-    m.add_opset_import()->set_version(11);
+    onnx::ModelProto m = model("conv");
     onnx::GraphProto* g = m.mutable_graph();
-    g->set_name("conv");
-    auto value = [](onnx::ValueInfoProto* vi, const std::string& name, std::vector<int64_t> dims) {
-        vi->set_name(name);
-        auto* t = vi->mutable_type()->mutable_tensor_type();
-        t->set_elem_type(onnx::TensorProto::FLOAT);
-        for (int64_t d : dims) t->mutable_shape()->add_dim()->set_dim_value(d);
-    };
-    value(g->add_input(), "x", {1, c.cin, c.h, c.w});
-    value(g->add_output(), "y", {1, c.cout, c.h, c.w});
+    addValue(g->add_input(), "x", {1, c.cin, c.h, c.w});
+    addValue(g->add_output(), "y", {1, c.cout, c.h, c.w});
     addFloatTensor(g, "w", {c.cout, c.cin / group, c.k, c.k}, rng, 1.f / std::sqrt(float(c.cin * c.k * c.k)));
     addFloatTensor(g, "b", {c.cout}, rng, 0.5f);
-    onnx::NodeProto* n = g->add_node();
-    n->set_op_type("Conv");
-    n->set_name("conv");
-    n->add_input("x");
-    n->add_input("w");
-    n->add_input("b");
     const std::string convOut = c.activation.empty() ? (c.residual ? "u" : "y") : "t";
-    n->add_output(convOut);
+    onnx::NodeProto* n = addNode(g, "Conv", "conv", {"x", "w", "b"}, {convOut});
     const int64_t pad = c.k == 3 ? c.dilation : 0;
     addInts(n, "kernel_shape", {c.k, c.k});
     addInts(n, "strides", {stride, stride});
     addInts(n, "dilations", {c.dilation, c.dilation});
     addInts(n, "pads", {pad, pad, pad, pad});
     if (group != 1)
-    {
-        onnx::AttributeProto* a = n->add_attribute();
-        a->set_name("group");
-        a->set_type(onnx::AttributeProto::INT);
-        a->set_i(group);
-    }
+        addInt(n, "group", group);
     if (!c.activation.empty())
     {
-        onnx::NodeProto* r = g->add_node();
-        r->set_name("act");
-        r->add_input("t");
-        r->add_output(c.residual ? "u" : "y");
-        r->set_op_type(c.activation == "Relu" ? "Relu" : "Clip");
+        onnx::NodeProto* r = addNode(g, c.activation == "Relu" ? "Relu" : "Clip", "act", {"t"}, {c.residual ? "u" : "y"});
         if (c.activation == "Clip6")
-            for (const char* name : {"min", "max"})
-            {
-                onnx::AttributeProto* a = r->add_attribute();
-                a->set_name(name);
-                a->set_type(onnx::AttributeProto::FLOAT);
-                a->set_f(name[1] == 'i' ? 0.f : 6.f);
-            }
+        {
+            addFloat(r, "min", 0.f);
+            addFloat(r, "max", 6.f);
+        }
     }
     if (c.residual)
-    {
-        onnx::NodeProto* a = g->add_node();
-        a->set_name("add");
-        a->set_op_type("Add");
-        a->add_input("u");
-        a->add_input("x");
-        a->add_output("y");
-    }
+        addNode(g, "Add", "add", {"u", "x"}, {"y"});
     return m;
 }
 
 Mat forward(const onnx::ModelProto& m, const Mat& input, std::vector<std::string>* types = nullptr)
 {
-    std::string bytes;
-    m.SerializeToString(&bytes);
+    const std::string bytes = onnx_builder::serialize(m);
     dnn::Net net = dnn::readNetFromONNX(bytes.data(), bytes.size());
     net.setInput(input);
     Mat out = net.forward().clone();
@@ -127,18 +75,18 @@ class Mlsd_FastConvolution : public testing::TestWithParam<ConvCase> {};
 
 TEST_P(Mlsd_FastConvolution, matches_cv_dnn)
 {
-    if (!cv::mlsd::detail::customConvolutionAvailable())
+    if (!cv::mlsd::detail::fastConvolutionAvailable())
         MLSD_SKIP("this CPU has neither AVX2+FMA nor AVX-512: the stock layers run");
     const ConvCase c = GetParam();
     Mat input(std::vector<int>{1, c.cin, c.h, c.w}, CV_32F);
     const float range = c.activation == "Clip6" ? 30.f : 3.f;  // enough to reach the clip
     randu(input, -range, range);
     onnx::ModelProto stock = convModel(c), routed = stock;
-    ASSERT_EQ(cv::mlsd::detail::routeConvolutions(routed), 1);
+    ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(routed), 1);
     std::vector<std::string> types;
     const Mat ref = forward(stock, input), got = forward(routed, input, &types);
-    // Routed: one MlsdConv layer with the activation folded in, nothing else.
-    EXPECT_EQ(std::count(types.begin(), types.end(), "MlsdConv"), 1);
+    // Routed: one MlsdFastConvolution layer with the activation folded in, nothing else.
+    EXPECT_EQ(std::count(types.begin(), types.end(), "MlsdFastConvolution"), 1);
     EXPECT_EQ(std::count(types.begin(), types.end(), "ReLU") + std::count(types.begin(), types.end(), "ReLU6"), 0);
     EXPECT_EQ(std::count(types.begin(), types.end(), "Eltwise") + std::count(types.begin(), types.end(), "NaryEltwise"), 0);
     ASSERT_EQ(got.size, ref.size);
@@ -173,9 +121,9 @@ TEST(Mlsd_FastConvolution, leaves_other_convolutions_alone)
     onnx::ModelProto strided = convModel(ConvCase{16, 16, 32, 32, 3, 1, ""}, 2);
     onnx::ModelProto depthwise = convModel(ConvCase{16, 16, 32, 32, 3, 1, ""}, 1, 16);
     onnx::ModelProto k5 = convModel(ConvCase{16, 16, 32, 32, 5, 1, ""});
-    EXPECT_EQ(cv::mlsd::detail::routeConvolutions(strided), 0);
-    EXPECT_EQ(cv::mlsd::detail::routeConvolutions(depthwise), 0);
-    EXPECT_EQ(cv::mlsd::detail::routeConvolutions(k5), 0);
+    EXPECT_EQ(cv::mlsd::detail::routeFastConvolutions(strided), 0);
+    EXPECT_EQ(cv::mlsd::detail::routeFastConvolutions(depthwise), 0);
+    EXPECT_EQ(cv::mlsd::detail::routeFastConvolutions(k5), 0);
 }
 
 // The whole detector with Params::fastConvolution on and off: the same segments.

@@ -6,7 +6,6 @@
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
-#include <unistd.h>
 
 #ifndef MLSD_TEST_DATA_DEFAULT
 #define MLSD_TEST_DATA_DEFAULT "../shared/testdata"
@@ -24,15 +23,34 @@ std::string envOr(const char* name, const char* def)
     return (v && *v) ? std::string(v) : std::string(def);
 }
 
+bool dataRequired()
+{
+    const std::string v = envOr("OPENCV_TEST_REQUIRE_DATA", "");
+    return !v.empty() && v != "0" && v != "OFF" && v != "off" && v != "false";
+}
+
+// As cvtest::findDataFile: a missing file skips the test, or fails it with
+// OPENCV_TEST_REQUIRE_DATA=1 (CI sets it, so that missing data can never pass unnoticed).
 std::string existing(const std::string& path, const std::string& hint)
 {
     std::ifstream f(path);
-    if (!f.good())
+    if (f.good())
+        return path;
+    const std::string msg = "missing test file " + path + " (" + hint + ")";
+    if (dataRequired())
     {
-        ADD_FAILURE() << "missing test file " << path << " (" << hint << ")";
-        throw std::runtime_error("missing test file " + path);
+        ADD_FAILURE() << msg << "; OPENCV_TEST_REQUIRE_DATA is set";
+        throw std::runtime_error(msg);
     }
-    return path;
+#if defined(__OPENCV_TESTS)
+    throw ::cvtest::SkipTestException(msg);
+#else
+    // GTEST_SKIP() without its return: the skip is recorded, and an AssertionException (which
+    // GoogleTest catches silently, as "reported already") leaves the test body from any depth.
+    GTEST_MESSAGE_AT_(__FILE__, __LINE__, msg.c_str(), ::testing::TestPartResult::kSkip);
+    throw ::testing::AssertionException(
+        ::testing::TestPartResult(::testing::TestPartResult::kSkip, __FILE__, __LINE__, msg.c_str()));
+#endif
 }
 } // namespace
 
@@ -61,10 +79,8 @@ std::string readBytes(const std::string& path)
 
 std::string tempFile(const std::string& suffix)
 {
-    static int counter = 0;
-    const char* tmp = std::getenv("TMPDIR");
-    return std::string(tmp && *tmp ? tmp : "/tmp") + "/mlsd_test_" + std::to_string(getpid()) + "_" +
-           std::to_string(counter++) + suffix;
+    // OpenCV's own unique temporary name (honours OPENCV_TEMP_PATH / TMPDIR, any platform).
+    return cv::tempfile(suffix.c_str());
 }
 
 } // namespace opencv_test

@@ -4,9 +4,9 @@
 // Model loading: the layouts the loader accepts, and a clear cv::Exception for what it cannot use.
 
 #include "test_precomp.hpp"
-#include "../src/mlsd_stages.hpp"
+#include "../src/graph/graph_rewrites.hpp"
+#include "test_onnx_builder.hpp"
 
-#include <onnx/onnx_pb.h>
 
 #include <cstdio>
 #include <fstream>
@@ -35,32 +35,16 @@ std::string loadError(const std::string& path)
     return std::string();
 }
 
-void addTensorValue(onnx::ValueInfoProto* vi, const std::string& name, std::vector<int64_t> dims)
-{
-    vi->set_name(name);
-    auto* t = vi->mutable_type()->mutable_tensor_type();
-    t->set_elem_type(onnx::TensorProto::FLOAT);
-    for (int64_t d : dims) t->mutable_shape()->add_dim()->set_dim_value(d);
-}
-
 // A valid ONNX model of another network: one Relu.
 std::string reluModel(std::vector<int64_t> dims)
 {
-    onnx::ModelProto m;
-    m.set_ir_version(7);
-    m.add_opset_import()->set_version(11);
+    using namespace onnx_builder;
+    onnx::ModelProto m = model("relu");
     onnx::GraphProto* g = m.mutable_graph();
-    g->set_name("relu");
-    addTensorValue(g->add_input(), "x", dims);
-    addTensorValue(g->add_output(), "y", dims);
-    onnx::NodeProto* n = g->add_node();
-    n->set_op_type("Relu");
-    n->set_name("relu");
-    n->add_input("x");
-    n->add_output("y");
-    std::string s;
-    m.SerializeToString(&s);
-    return s;
+    addValue(g->add_input(), "x", dims);
+    addValue(g->add_output(), "y", dims);
+    addNode(g, "Relu", "relu", {"x"}, {"y"});
+    return serialize(m);
 }
 
 TEST(Mlsd_ModelLoading, missing_file)
@@ -158,19 +142,6 @@ TEST(Mlsd_ModelLoading, changed_input_shape_is_refused)
     const std::string msg = loadError(path);
     std::remove(path.c_str());
     EXPECT_NE(msg.find("multiple of 32"), std::string::npos) << msg;
-}
-
-TEST(Mlsd_Detector, empty_image_and_unsupported_types_are_refused)
-{
-    Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(findModel("mlsd_320x320_tiny.onnx"));
-    std::vector<Vec4f> lines;
-    try { lsd->detect(Mat(), lines); ADD_FAILURE() << "empty image accepted"; }
-    catch (const cv::Exception& e) { EXPECT_NE(e.err.find("empty"), std::string::npos) << e.err; }
-    for (int type : {CV_8UC2, CV_16SC3, CV_32SC1, CV_8SC1, CV_32FC2})
-    {
-        try { lsd->detect(Mat(64, 64, type, Scalar::all(1)), lines); ADD_FAILURE() << typeToString(type) << " accepted"; }
-        catch (const cv::Exception& e) { EXPECT_NE(e.err.find("unsupported image type"), std::string::npos) << e.err; }
-    }
 }
 
 }} // namespace

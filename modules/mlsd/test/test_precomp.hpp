@@ -29,11 +29,12 @@ using namespace testing;
 namespace opencv_test {
 
 //! Path of @p relative inside the test data folder: $MLSD_TEST_DATA_PATH, else the folder the
-//! build was configured with (<repo>/../shared/testdata). Fails the test when it is missing.
+//! build was configured with (<repo>/../shared/testdata). When it is missing the test is skipped
+//! with a message, or fails where OPENCV_TEST_REQUIRE_DATA=1 (as cvtest::findDataFile).
 std::string findDataFile(const std::string& relative);
 
 //! Path of a released model (e.g. "mlsd_320x320_tiny.onnx"): $MLSD_MODELS_DIR, else the build's
-//! models folder (filled by scripts/fetch_models.sh).
+//! models folder (filled by scripts/fetch_models.sh); missing: as findDataFile.
 std::string findModel(const std::string& name);
 
 //! The four released models, as the reference file names them ("320x320_tiny", ...).

@@ -5,8 +5,8 @@
 // Each hostile input must give valid segments or a cv::Exception that says what is wrong.
 
 #include "test_precomp.hpp"
+#include "test_onnx_builder.hpp"
 
-#include <onnx/onnx_pb.h>
 
 #include <atomic>
 #include <cstdio>
@@ -57,12 +57,7 @@ bool loadsOrExplains(const std::string& bytes, std::string* message = nullptr)
     return ok;
 }
 
-std::string serialize(const onnx::ModelProto& m)
-{
-    std::string s;
-    m.SerializeToString(&s);
-    return s;
-}
+using onnx_builder::serialize;
 
 onnx::ModelProto officialTiny()
 {
@@ -330,16 +325,22 @@ TEST(Mlsd_Determinism, bit_identical_across_runs_and_thread_counts)
     }
 }
 
+// Resident set size in KiB, or -1 where the platform has no /proc/self/statm.
 long residentKiB()
 {
+#if defined(__linux__)
     std::ifstream f("/proc/self/statm");
     long pages = 0, resident = 0;
-    f >> pages >> resident;
-    return resident * 4;  // 4 KiB pages
+    if (f >> pages >> resident)
+        return resident * 4;  // 4 KiB pages
+#endif
+    return -1;
 }
 
 TEST(Mlsd_Memory, rss_stays_flat_over_many_detections)
 {
+    if (residentKiB() < 0)
+        MLSD_SKIP("no /proc/self/statm on this platform to read the RSS from");
     const char* env = std::getenv("MLSD_RSS_ITERATIONS");
     const int iterations = env ? std::max(100, std::atoi(env)) : 1000;
     Ptr<cv::mlsd::LineSegmentDetector> lsd = tinyDetector();

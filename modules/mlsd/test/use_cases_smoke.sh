@@ -4,6 +4,7 @@
 #   use_cases_smoke.sh squares|scan|linemap|folder TOOL SAMPLE_CHECK MODELS_DIR DATA_DIR
 set -u
 what=$1; cli=$2; check=$3; models=${MLSD_MODELS_DIR:-$4}; data=${MLSD_TEST_DATA_PATH:-$5}
+. "$(dirname "$0")/require_data.sh"; require_data "$models/mlsd_512x512_large.onnx" "$models/mlsd_320x320_tiny.onnx" "$data/images" "$data/wireframe49/images"
 out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 large=$models/mlsd_512x512_large.onnx
@@ -74,7 +75,7 @@ folder)
   "$cli" --model "$large" --input "$in" --threads 1 --line-map --output "$out/o" --json-lines "$out/all.jsonl" \
          2>"$out/first.err" &
   pid=$!  # the tool itself (not a subshell), so that the kill stops it
-  for _ in $(seq 1 100); do  # until a few images are done (at most 10 s)
+  for _ in $(seq 1 600); do  # until a few images are done (at most 60 s: sanitizer builds are slow)
     [ -f "$out/all.jsonl" ] && [ "$(wc -l <"$out/all.jsonl")" -ge 3 ] && break
     sleep 0.1
   done

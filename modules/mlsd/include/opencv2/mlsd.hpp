@@ -25,6 +25,17 @@ Coordinate convention: segments are in pixels of the image passed to detect(), c
 the official pipeline does: a network-input coordinate `u` (0..S) maps to `u * W / S` (and `v * H / S`),
 so the image spans [0, W] x [0, H]. cv::LineSegmentDetector uses the same extent (lsd.cpp adds
 0.5 px to its pixel-centre coordinates), so both detectors' segments can be compared directly.
+
+References (doc/mlsd.bib holds them as BibTeX; in OpenCV's own documentation build, where bibtex is
+available, they would be `@cite` keys):
+- Gu2022MLSD: G. Gu, B. Ko, S. Go, S.-H. Lee, J. Lee, M. Shin. Towards Light-weight and Real-time
+  Line Segment Detection. AAAI 2022.
+- Huang2020TPLSD: S. Huang, F. Qin, P. Xiong, N. Ding, Y. He, X. Liu. TP-LSD: Tri-Points Based Line
+  Segment Detector. ECCV 2020.
+- GromponeVonGioi2010LSD: R. Grompone von Gioi, J. Jakubowicz, J.-M. Morel, G. Randall. LSD: A Fast
+  Line Segment Detector with a False Detection Control. IEEE TPAMI 32(4), 2010.
+- Sandler2018MobileNetV2: M. Sandler et al. MobileNetV2: Inverted Residuals and Linear Bottlenecks. CVPR 2018.
+- Zhou2019LCNN: Y. Zhou, H. Qi, Y. Ma. End-to-End Wireframe Parsing. ICCV 2019 (the sAP definition).
 */
 
 namespace cv {
@@ -104,7 +115,7 @@ public:
         /** Run the network's dense convolutions (3x3 and 1x1, ~90% of its operations) through
             this module's own cv::dnn layer, with kernels built for AVX-512 and AVX2 and picked at
             run time and Winograd F(4x4, 3x3) where it pays, instead of cv::dnn's convolution
-            (default true; 2.3-3.6x faster network on the development machine). It is used only
+            (default true; doc/performance.md has the speed-ups measured). It is used only
             with the OpenCV backend on the CPU target and on a CPU with AVX2+FMA or AVX-512;
             elsewhere the stock layers run whatever this says. The maps agree with cv::dnn's to
             ~1e-5 of their range, the segments to 0.01 px (see doc/performance.md). Changing it

@@ -1,27 +1,22 @@
 // This file is part of the mlsd module, an OpenCV contrib-style module.
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 
-// A cv::dnn custom layer for the network's dense stride-1 convolutions, 3x3 (plain and dilated)
-// and 1x1, with their ReLU / ReLU6 fused. The 3x3 ones are ~80% of M-LSD's operations; OpenCV
-// 4.6's convolution runs them at ~95 GFLOP/s on the 2-core AVX-512 development machine, where the
-// FMA peak is ~420: Debian's build of 4.6 dispatches its convolution up to AVX2 only, without
-// Winograd. Here (conv_kernel.hpp):
-//  - a register-blocked direct kernel, built for AVX-512 and for AVX2 and picked at run time
-//    (412 GFLOP/s on the large model's 128 -> 128 3x3 at 256 x 256), that also runs the 1x1 ones;
-//  - Winograd F(4x4, 3x3) for the 3x3 layers where it pays (useWinograd), its
-//    products run as GEMMs by the 1x1 kernel.
-// On a CPU with neither instruction set, or a non-CPU target, the graph keeps its Conv nodes.
-//
-// The graph side: routeConvolutions() renames qualifying Conv nodes to MlsdConv (OpenCV's
-// importer hands unknown ops to the layer registered under their name, constant inputs as
-// blobs), and folds a following Relu or Clip(0, 6) into the node.
+// The fast convolution layer: a cv::dnn custom layer for the network's dense stride-1
+// convolutions, 3x3 (plain and dilated) and 1x1, with their ReLU / ReLU6 and a residual Add
+// fused. The 3x3 ones are ~80% of M-LSD's operations, and OpenCV 4.6's convolution (Debian's
+// build dispatches it up to AVX2, without Winograd) runs them far below the FMA peak
+// (doc/performance.md has the figures). Here (fast_convolution_kernel.hpp):
+//  - a register-blocked direct kernel, built for AVX-512 and for AVX2 and picked at run time,
+//    that also runs the 1x1 ones;
+//  - Winograd F(4x4, 3x3) for the 3x3 layers where it pays (useWinograd), its products run as
+//    GEMMs by the 1x1 kernel.
+// The graph side, which nodes become this layer's op type, is graph/speed_rewrites.cpp.
 
-#include "precomp.hpp"
-#include "conv_problem.hpp"
+#include "../precomp.hpp"
+#include "fast_convolution.hpp"
 
 #include <opencv2/dnn/layer.details.hpp>
 #include <opencv2/dnn/shape_utils.hpp>
-#include <onnx/onnx_pb.h>
 
 #include <climits>
 #include <cstdlib>
@@ -35,13 +30,11 @@ namespace detail {
 
 namespace {
 
-const char* const kLayerType = "MlsdConv";
-
-fastconv::Kernel bestKernel()
+fast_convolution::Kernel bestKernel()
 {
-    static const fastconv::Kernel k = [] {
-        const fastconv::Kernel avx512 = fastconv::kernelAvx512(), avx2 = fastconv::kernelAvx2();
-        const fastconv::Kernel none{"none", 0, 0, nullptr, nullptr, 0, nullptr, nullptr};
+    static const fast_convolution::Kernel k = [] {
+        const fast_convolution::Kernel avx512 = fast_convolution::kernelAvx512(), avx2 = fast_convolution::kernelAvx2();
+        const fast_convolution::Kernel none{"none", 0, 0, nullptr, nullptr, 0, nullptr, nullptr};
         // MLSD_CONV_KERNEL=avx2 or none: a narrower choice than the CPU allows (to test and time
         // the AVX2 kernel, or the stock layers, on an AVX-512 machine). Never a wider one.
         const char* env = std::getenv("MLSD_CONV_KERNEL");
@@ -59,26 +52,26 @@ fastconv::Kernel bestKernel()
 
 size_t roundUp(size_t x, size_t a) { return (x + a - 1) / a * a; }
 
-class ConvLayer CV_FINAL : public dnn::Layer
+class FastConvolutionLayer CV_FINAL : public dnn::Layer
 {
 public:
-    explicit ConvLayer(const dnn::LayerParams& params) : Layer(params)
+    explicit FastConvolutionLayer(const dnn::LayerParams& params) : Layer(params)
     {
         kernel = bestKernel();
         if (!kernel.run3)
-            CV_Error(Error::StsNotImplemented, "mlsd: MlsdConv needs AVX2+FMA or AVX-512 (the loader should not have used it)");
+            CV_Error(Error::StsNotImplemented, "mlsd: MlsdFastConvolution needs AVX2+FMA or AVX-512 (the loader should not have used it)");
         dilation = params.get<int>("mlsd_dilation", 1);
-        activation = params.get<int>("mlsd_activation", fastconv::ACT_NONE);
+        activation = params.get<int>("mlsd_activation", fast_convolution::ACT_NONE);
         residual = params.get<int>("mlsd_residual", 0) != 0;
         if (blobs.empty() || blobs.size() > 2 || blobs[0].dims != 4 || blobs[0].type() != CV_32F ||
             blobs[0].size[2] != blobs[0].size[3] || (blobs[0].size[2] != 3 && blobs[0].size[2] != 1) ||
             dilation < 1 || dilation > 64)
-            CV_Error(Error::StsBadArg, "mlsd: MlsdConv '" + name + "' needs a float 3x3 or 1x1 weight and a dilation in 1..64");
+            CV_Error(Error::StsBadArg, "mlsd: MlsdFastConvolution '" + name + "' needs a float 3x3 or 1x1 weight and a dilation in 1..64");
         taps = blobs[0].size[2] * blobs[0].size[3];
         cout = blobs[0].size[0];
         cin = blobs[0].size[1];
         if (blobs.size() == 2 && int(blobs[1].total()) != cout)
-            CV_Error(Error::StsBadArg, "mlsd: MlsdConv '" + name + "' has a bias that does not match its weight");
+            CV_Error(Error::StsBadArg, "mlsd: MlsdFastConvolution '" + name + "' has a bias that does not match its weight");
 
         // Weights packed as the kernel reads them: per block of mr output channels, per input
         // channel and tap, the mr weights side by side (broadcast one by one).
@@ -104,7 +97,7 @@ public:
         {
             // U[xi] = (G g G^T) per (o, c), packed per xi as the 1x1 kernel reads weights, with
             // G = [1/4 0 0; -1/6 -1/6 -1/6; -1/6 1/6 -1/6; 1/24 1/12 1/6; 1/24 -1/12 1/6; 0 0 1].
-            const int N = fastconv::kWinogradM + 2;
+            const int N = fast_convolution::kWinogradM + 2;
             const double G[6][3] = {{0.25, 0, 0}, {-1.0 / 6, -1.0 / 6, -1.0 / 6}, {-1.0 / 6, 1.0 / 6, -1.0 / 6},
                                     {1.0 / 24, 1.0 / 12, 1.0 / 6}, {1.0 / 24, -1.0 / 12, 1.0 / 6}, {0, 0, 1}};
             wgWeights.assign(size_t(N * N) * blocksN * cin * mr, 0.f);
@@ -126,20 +119,20 @@ public:
         }
     }
 
-    static Ptr<dnn::Layer> create(dnn::LayerParams& params) { return makePtr<ConvLayer>(params); }
+    static Ptr<dnn::Layer> create(dnn::LayerParams& params) { return makePtr<FastConvolutionLayer>(params); }
 
     bool getMemoryShapes(const std::vector<dnn::MatShape>& inputs, const int /*requiredOutputs*/,
                          std::vector<dnn::MatShape>& outputs, std::vector<dnn::MatShape>& internals) const CV_OVERRIDE
     {
         if (inputs.size() != (residual ? 2u : 1u) || inputs[0].size() != 4 || inputs[0][1] != cin)
-            CV_Error(Error::StsBadArg, "mlsd: MlsdConv '" + name + "' expects one NCHW input with " + std::to_string(cin) +
+            CV_Error(Error::StsBadArg, "mlsd: MlsdFastConvolution '" + name + "' expects one NCHW input with " + std::to_string(cin) +
                                        " channels" + (residual ? " and a residual" : ""));
         outputs.assign(1, inputs[0]);
         outputs[0][1] = cout;
         if (residual && inputs[1] != outputs[0])
-            CV_Error(Error::StsBadArg, "mlsd: MlsdConv '" + name + "': the residual input's shape differs from the output's");
+            CV_Error(Error::StsBadArg, "mlsd: MlsdFastConvolution '" + name + "': the residual input's shape differs from the output's");
         if (int64(inputs[0][0]) * std::max(cin, cout) * (inputs[0][2] + 8) * (inputs[0][3] + 8) > int64(INT_MAX) / 4)
-            CV_Error(Error::StsNoMem, "mlsd: MlsdConv '" + name + "': the input is too large for its buffers");
+            CV_Error(Error::StsNoMem, "mlsd: MlsdFastConvolution '" + name + "': the input is too large for its buffers");
         if (taps == 1)
         {
             // The positions past the last whole tile, run through small zero-padded buffers.
@@ -179,7 +172,7 @@ public:
         float* padded = internals[0].ptr<float>();
         float* flat = internals[1].ptr<float>();
 
-        fastconv::Problem p = problem();
+        fast_convolution::Problem p = problem();
         p.input = padded;
         p.planeStride = g.planeStride;
         for (int ky = 0; ky < 3; ky++)
@@ -234,7 +227,7 @@ public:
     void forward1x1(const Mat& src, const Mat* skip, Mat& dst, std::vector<Mat>& internals)
     {
         const int HW = src.size[2] * src.size[3], T = kernel.tileSize, full = HW / T, rem = HW - full * T;
-        fastconv::Problem p = problem();
+        fast_convolution::Problem p = problem();
         p.planeStride = p.outStride = size_t(HW);
         for (int n = 0; n < src.size[0]; n++)
         {
@@ -250,7 +243,7 @@ public:
             std::fill(tailIn, tailIn + size_t(cin) * T, 0.f);
             for (int c = 0; c < cin; c++)
                 std::copy(p.input + size_t(c) * HW + size_t(full) * T, p.input + size_t(c + 1) * HW, tailIn + size_t(c) * T);
-            fastconv::Problem t = p;
+            fast_convolution::Problem t = p;
             t.input = tailIn;
             t.output = tailOut;
             t.planeStride = t.outStride = size_t(T);
@@ -269,7 +262,7 @@ public:
 
     void forwardWinograd(const Mat& src, const Mat* skip, Mat& dst, std::vector<Mat>& internals)
     {
-        const int H = src.size[2], W = src.size[3], m = fastconv::kWinogradM, N = m + 2;
+        const int H = src.size[2], W = src.size[3], m = fast_convolution::kWinogradM, N = m + 2;
         const WinogradGeometry g = winogradGeometry(H, W);
         float* padded = internals[0].ptr<float>();
         float* outRows = internals[1].ptr<float>();
@@ -306,7 +299,7 @@ public:
                 static thread_local std::vector<float> buf;
                 for (int k = r.start; k < r.end; k++)
                 {
-                    fastconv::WinogradChunk w;
+                    fast_convolution::WinogradChunk w;
                     w.padded = padded;
                     w.planeStride = g.planeStride;
                     w.rowLen = g.rowLen;
@@ -335,9 +328,9 @@ public:
                     for (size_t i = 0; i < size_t(N * N) * cin; i++)
                         std::fill(w.V + i * g.positions + used, w.V + (i + 1) * g.positions, 0.f);
                     kernel.winogradInput(w);
-                    fastconv::Problem p = problem();
+                    fast_convolution::Problem p = problem();
                     p.bias = zeros.data();
-                    p.activation = fastconv::ACT_NONE;
+                    p.activation = fast_convolution::ACT_NONE;
                     p.planeStride = p.outStride = g.positions;
                     for (int xi = 0; xi < N * N; xi++)
                     {
@@ -375,20 +368,19 @@ public:
         }
     }
 
-    // Measured per layer on the 2-core AVX-512 machine (direct / F(2x2) / F(4x4), ms): 128 -> 128
-    // at 256^2 49.9 / 35.7 / 34.9, at 128^2 12.6 / 11.8 / 7.8, at 40^2 1.32 / 1.74 / 1.13, at 32^2
-    // 0.93 / 0.65 / 1.30; 64 -> 64 at 128^2 3.30 / 3.96 / 2.86, at 80^2 1.37 / 1.34 / 1.86. The
-    // transforms cost per input and output element, the GEMMs save per channel pair: Winograd
-    // needs many channels, or large maps where the direct kernel's tiles lose their cache.
+    // The rule comes from per-layer timings of the direct and Winograd paths (the table is in
+    // doc/performance.md). The transforms cost per input and output element, the GEMMs save per
+    // channel pair: Winograd needs many channels, or large maps where the direct kernel's tiles
+    // lose their cache.
     bool useWinograd(int H, int W) const
     {
         const int64 area = int64(H) * W;
         return winograd && ((cin >= 128 && cout >= 128 && area >= 40 * 40) || area >= 128 * 128);
     }
 
-    fastconv::Problem problem() const
+    fast_convolution::Problem problem() const
     {
-        fastconv::Problem p;
+        fast_convolution::Problem p;
         std::memset(&p, 0, sizeof(p));
         p.cin = cin;
         p.weights = packed.data();
@@ -398,7 +390,7 @@ public:
         return p;
     }
 
-    static void runParallel(const fastconv::Problem& p, int tiles, void (*run)(const fastconv::Problem&, int, int))
+    static void runParallel(const fast_convolution::Problem& p, int tiles, void (*run)(const fast_convolution::Problem&, int, int))
     {
         if (tiles <= 0)
             return;
@@ -432,7 +424,7 @@ private:
     WinogradGeometry winogradGeometry(int H, int W) const
     {
         WinogradGeometry g;
-        const int m = fastconv::kWinogradM;
+        const int m = fast_convolution::kWinogradM;
         g.th = (H + m - 1) / m;
         const int tw = (W + m - 1) / m;
         // Tiles per row in whole kernel tiles when a row holds more than one (the GEMM's positions
@@ -463,159 +455,34 @@ private:
         return g;
     }
 
-    fastconv::Kernel kernel;
+    fast_convolution::Kernel kernel;
     int dilation = 1, activation = 0, cin = 0, cout = 0, blocks = 0, taps = 9;
     bool winograd = false, residual = false;
     std::vector<float> packed, bias, wgWeights, zeros;
 };
 
-onnx::AttributeProto intAttr(const char* name, int64_t v)
-{
-    onnx::AttributeProto a;
-    a.set_name(name);
-    a.set_type(onnx::AttributeProto::INT);
-    a.set_i(v);
-    return a;
-}
-
 } // namespace
 
-bool customConvolutionAvailable()
+bool fastConvolutionAvailable()
 {
     return bestKernel().run3 != nullptr;
 }
 
-const char* customConvolutionKernel()
+const char* fastConvolutionKernel()
 {
     return bestKernel().name;
 }
 
-bool useCustomConvolution(const LineSegmentDetector::Params& p)
+bool useFastConvolution(const LineSegmentDetector::Params& p)
 {
-    return p.fastConvolution && customConvolutionAvailable() && p.target == dnn::DNN_TARGET_CPU &&
+    return p.fastConvolution && fastConvolutionAvailable() && p.target == dnn::DNN_TARGET_CPU &&
            (p.backend == dnn::DNN_BACKEND_OPENCV || p.backend == dnn::DNN_BACKEND_DEFAULT);
 }
 
-int routeConvolutions(onnx::ModelProto& model)
+void registerFastConvolutionLayer()
 {
-    CV_TRACE_FUNCTION();
-    if (!customConvolutionAvailable())
-        return 0;
     static std::once_flag registered;
-    std::call_once(registered, [] { dnn::LayerFactory::registerLayer(kLayerType, ConvLayer::create); });
-
-    onnx::GraphProto& g = *model.mutable_graph();
-    std::unordered_map<std::string, const onnx::TensorProto*> inits;
-    for (const auto& t : g.initializer())
-        inits[t.name()] = &t;
-    std::unordered_map<std::string, int> uses;
-    for (const auto& n : g.node())
-        for (const auto& in : n.input())
-            uses[in]++;
-    for (const auto& o : g.output())
-        uses[o.name()] += 2;  // a graph output is never fused away
-
-    int routed = 0;
-    std::vector<int> dropped;
-    for (int i = 0; i < g.node_size(); i++)
-    {
-        onnx::NodeProto& n = *g.mutable_node(i);
-        if (n.op_type() != "Conv" || n.input_size() < 2 || !inits.count(n.input(1)))
-            continue;
-        const onnx::TensorProto& w = *inits[n.input(1)];
-        const std::vector<int64_t> k = intsAttr(n, "kernel_shape", {w.dims_size() == 4 ? w.dims(2) : 0, w.dims_size() == 4 ? w.dims(3) : 0});
-        const std::vector<int64_t> s = intsAttr(n, "strides", {1, 1}), dil = intsAttr(n, "dilations", {1, 1});
-        const std::vector<int64_t> pads = intsAttr(n, "pads", {0, 0, 0, 0});
-        const onnx::AttributeProto* group = findAttr(n, "group");
-        const onnx::AttributeProto* autoPad = findAttr(n, "auto_pad");
-        const bool bias = n.input_size() > 2 && !n.input(2).empty();
-        // 3x3 with "same" padding (pads = dilation), or 1x1 without; stride 1, one group.
-        const bool k3 = k == std::vector<int64_t>{3, 3} && dil.size() == 2 && dil[0] == dil[1] && dil[0] >= 1 &&
-                        dil[0] <= 64 && pads == std::vector<int64_t>(4, dil[0]);
-        const bool k1 = k == std::vector<int64_t>{1, 1} && dil == std::vector<int64_t>{1, 1} &&
-                        pads == std::vector<int64_t>(4, 0);
-        if (w.dims_size() != 4 || w.data_type() != onnx::TensorProto::FLOAT || !(k3 || k1) ||
-            s != std::vector<int64_t>{1, 1} || (group && group->i() != 1) ||
-            (autoPad && autoPad->s() != "NOTSET") || (bias && !inits.count(n.input(2))) || w.dims(1) < 4)
-            continue;
-
-        int act = fastconv::ACT_NONE;
-        if (uses[n.output(0)] == 1)
-        {
-            for (int j = 0; j < g.node_size(); j++)
-            {
-                const onnx::NodeProto& m = g.node(j);
-                if (m.input_size() < 1 || m.input(0) != n.output(0))
-                    continue;
-                const onnx::AttributeProto* lo = findAttr(m, "min");
-                const onnx::AttributeProto* hi = findAttr(m, "max");
-                if (m.op_type() == "Relu")
-                    act = fastconv::ACT_RELU;
-                else if (m.op_type() == "Clip" && m.input_size() == 1 && lo && hi && lo->f() == 0.f && hi->f() == 6.f)
-                    act = fastconv::ACT_RELU6;
-                if (act != fastconv::ACT_NONE)
-                {
-                    n.set_output(0, m.output(0));
-                    dropped.push_back(j);
-                }
-                break;
-            }
-        }
-        const int64_t d = dil[0];
-        n.set_op_type(kLayerType);
-        n.clear_attribute();
-        *n.add_attribute() = intAttr("mlsd_dilation", d);
-        *n.add_attribute() = intAttr("mlsd_activation", act);
-        routed++;
-    }
-    std::sort(dropped.begin(), dropped.end());
-    for (int j = int(dropped.size()) - 1; j >= 0; j--)
-        g.mutable_node()->DeleteSubrange(dropped[j], 1);
-
-    // Residual Adds (the encoder's inverted residuals, the decoder's block B) of a routed
-    // convolution's output, used by nothing else, and a tensor computed before that convolution:
-    // the layer adds it as it writes its output, one pass over memory less than an Eltwise layer.
-    std::unordered_map<std::string, int> producer;
-    for (int i = 0; i < g.node_size(); i++)
-        for (const auto& o : g.node(i).output())
-            producer[o] = i;
-    uses.clear();
-    for (const auto& n : g.node())
-        for (const auto& in : n.input())
-            uses[in]++;
-    for (const auto& o : g.output())
-        uses[o.name()] += 2;
-    std::vector<int> adds;
-    for (int i = 0; i < g.node_size(); i++)
-    {
-        const onnx::NodeProto& add = g.node(i);
-        if (add.op_type() != "Add" || add.input_size() != 2 || add.input(0) == add.input(1))
-            continue;
-        for (int k = 0; k < 2; k++)
-        {
-            const std::string& mine = add.input(k);
-            const std::string& other = add.input(1 - k);
-            if (!producer.count(mine) || uses[mine] != 1 || inits.count(other))
-                continue;
-            onnx::NodeProto& conv = *g.mutable_node(producer[mine]);
-            bool fused = false;
-            for (const auto& a : conv.attribute())
-                fused = fused || a.name() == "mlsd_residual";
-            // The other operand must exist when the convolution runs: a graph input, or made by
-            // an earlier node (the importer builds layers in node order).
-            const bool before = !producer.count(other) || producer[other] < producer[mine];
-            if (conv.op_type() != kLayerType || fused || !before)
-                continue;
-            conv.add_input(other);
-            *conv.add_attribute() = intAttr("mlsd_residual", 1);
-            conv.set_output(0, add.output(0));
-            adds.push_back(i);
-            break;
-        }
-    }
-    for (int j = int(adds.size()) - 1; j >= 0; j--)
-        g.mutable_node()->DeleteSubrange(adds[j], 1);
-    return routed;
+    std::call_once(registered, [] { dnn::LayerFactory::registerLayer(kFastConvolutionOp, FastConvolutionLayer::create); });
 }
 
 }}} // namespace cv::mlsd::detail

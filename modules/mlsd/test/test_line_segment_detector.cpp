@@ -215,4 +215,52 @@ TEST(Mlsd_Params, write_then_read_round_trips)
     EXPECT_TRUE(d.fastConvolution);
 }
 
+TEST(Mlsd_Detector, empty_image_and_unsupported_types_are_refused)
+{
+    Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(findModel("mlsd_320x320_tiny.onnx"));
+    std::vector<Vec4f> lines;
+    try { lsd->detect(Mat(), lines); ADD_FAILURE() << "empty image accepted"; }
+    catch (const cv::Exception& e) { EXPECT_NE(e.err.find("empty"), std::string::npos) << e.err; }
+    for (int type : {CV_8UC2, CV_16SC3, CV_32SC1, CV_8SC1, CV_32FC2})
+    {
+        try { lsd->detect(Mat(64, 64, type, Scalar::all(1)), lines); ADD_FAILURE() << typeToString(type) << " accepted"; }
+        catch (const cv::Exception& e) { EXPECT_NE(e.err.find("unsupported image type"), std::string::npos) << e.err; }
+    }
+}
+
+// cv::Algorithm persistence: save() writes the Params under the detector's name, read() applies them.
+TEST(Mlsd_Detector, save_then_read_round_trips_params)
+{
+    Params p;
+    p.scoreThreshold = 0.3f;
+    p.lengthThreshold = 10.f;
+    p.topK = 50;
+    p.clipToImage = false;
+    p.inputSize = Size(256, 192);
+    Ptr<cv::mlsd::LineSegmentDetector> a = cv::mlsd::createLineSegmentDetector(findModel("mlsd_320x320_tiny.onnx"), p);
+    EXPECT_EQ(a->getDefaultName(), "mlsd_LineSegmentDetector");
+    const std::string path = tempFile(".yml");
+    a->save(path);
+    Ptr<cv::mlsd::LineSegmentDetector> b = cv::mlsd::createLineSegmentDetector(findModel("mlsd_320x320_tiny.onnx"));
+    {
+        FileStorage fs(path, FileStorage::READ);
+        ASSERT_TRUE(fs.isOpened()) << "save() wrote nothing readable to " << path;
+        ASSERT_FALSE(fs[a->getDefaultName()].empty()) << "no node named " << a->getDefaultName();
+        b->read(fs[a->getDefaultName()]);
+    }
+    std::remove(path.c_str());
+    const Params q = b->getParams();
+    EXPECT_EQ(q.scoreThreshold, 0.3f);
+    EXPECT_EQ(q.lengthThreshold, 10.f);
+    EXPECT_EQ(q.topK, 50);
+    EXPECT_FALSE(q.clipToImage);
+    EXPECT_EQ(q.inputSize, Size(256, 192));
+    // And the detector runs with them: same segments as the one they were saved from.
+    Mat img = imread(findDataFile("images/home.jpg"), IMREAD_COLOR);
+    std::vector<Vec4f> la, lb;
+    a->detect(img, la);
+    b->detect(img, lb);
+    EXPECT_EQ(la.size(), lb.size());
+}
+
 }} // namespace

@@ -4,16 +4,16 @@
 // The convolution kernels built for AVX-512F (CMake gives this file -mavx512f -mfma); used
 // only where cv::checkHardwareSupport(CV_CPU_AVX_512F) says the CPU has it.
 
-#include "conv_problem.hpp"
+#include "fast_convolution.hpp"
 
 #if defined(__GNUC__) && defined(__AVX512F__) && defined(__FMA__)  // GCC or Clang: vector extensions
-#include "conv_kernel.hpp"
+#include "fast_convolution_kernel.hpp"
 #endif
 
 namespace cv {
 namespace mlsd {
 namespace detail {
-namespace fastconv {
+namespace fast_convolution {
 
 #if defined(__GNUC__) && defined(__AVX512F__) && defined(__FMA__)  // GCC or Clang: vector extensions
 static void run3(const Problem& p, int b, int e) { runTiles<16, 8, 3, 9>(p, b, e); }
@@ -25,4 +25,4 @@ Kernel kernelAvx512() { return Kernel{"AVX-512", 8, 16 * 3, run3, run1, 16, wgIn
 Kernel kernelAvx512() { return Kernel{"AVX-512", 8, 16 * 3, nullptr, nullptr, 16, nullptr, nullptr}; }
 #endif
 
-}}}} // namespace cv::mlsd::detail::fastconv
+}}}} // namespace cv::mlsd::detail::fast_convolution

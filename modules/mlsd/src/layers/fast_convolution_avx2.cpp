@@ -4,16 +4,16 @@
 // The convolution kernels built for AVX2 and FMA (CMake gives this file -mavx2 -mfma); used
 // only where cv::checkHardwareSupport(CV_CPU_AVX2 and CV_CPU_FMA3) says the CPU has it.
 
-#include "conv_problem.hpp"
+#include "fast_convolution.hpp"
 
 #if defined(__GNUC__) && defined(__AVX2__) && defined(__FMA__)  // GCC or Clang: vector extensions
-#include "conv_kernel.hpp"
+#include "fast_convolution_kernel.hpp"
 #endif
 
 namespace cv {
 namespace mlsd {
 namespace detail {
-namespace fastconv {
+namespace fast_convolution {
 
 #if defined(__GNUC__) && defined(__AVX2__) && defined(__FMA__)  // GCC or Clang: vector extensions
 static void run3(const Problem& p, int b, int e) { runTiles<8, 6, 2, 9>(p, b, e); }
@@ -25,4 +25,4 @@ Kernel kernelAvx2() { return Kernel{"AVX2", 6, 8 * 2, run3, run1, 8, wgIn, wgOut
 Kernel kernelAvx2() { return Kernel{"AVX2", 6, 8 * 2, nullptr, nullptr, 8, nullptr, nullptr}; }
 #endif
 
-}}}} // namespace cv::mlsd::detail::fastconv
+}}}} // namespace cv::mlsd::detail::fast_convolution

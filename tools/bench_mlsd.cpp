@@ -1,11 +1,11 @@
 // Benchmarks (Google Benchmark): detect() end to end per model on building.jpg, and its parts
 // (pre-processing, network, decode), at 1 and 2 threads.
-//   build/modules/mlsd/perf/perf_mlsd [--benchmark_filter=...]
+//   build/tools/bench_mlsd [--benchmark_filter=...]
 // Models from $MLSD_MODELS_DIR (default: the build's models folder), image from $MLSD_IMAGE
 // (default: Debian opencv-doc's building.jpg).
 
 #include "opencv2/mlsd.hpp"
-#include "../src/mlsd_stages.hpp"
+#include "../modules/mlsd/src/mlsd_stages.hpp"
 
 #include <benchmark/benchmark.h>
 #include <opencv2/imgcodecs.hpp>
@@ -69,7 +69,7 @@ struct Loaded
 {
     explicit Loaded(int model, bool stock = false)
     {
-        const bool custom = !stock && cv::mlsd::detail::useCustomConvolution(cv::mlsd::LineSegmentDetector::Params());
+        const bool custom = !stock && cv::mlsd::detail::useFastConvolution(cv::mlsd::LineSegmentDetector::Params());
         net = cv::mlsd::detail::loadModel(modelPath(model), info, custom);
         cv::mlsd::detail::makeInputBlob(image(), info.inputSize, info.inputChannels, blob);
     }

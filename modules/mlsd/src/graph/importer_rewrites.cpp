@@ -1,9 +1,11 @@
 // This file is part of the mlsd module, an OpenCV contrib-style module.
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 
-// Graph normalisation: the released M-LSD ONNX files (tf2onnx 1.8.5, opset 11) use constructs
-// that OpenCV 4.6's ONNX importer does not map. Rather than ask users to edit the files, the
-// loader rewrites the parsed graph in memory into an equivalent one the importer accepts:
+// The importer rewrites (graph normalisation): the released M-LSD ONNX files (tf2onnx 1.8.5,
+// opset 11) use constructs that OpenCV 4.6's ONNX importer does not map. Rather than ask users to
+// edit the files, the loader rewrites the parsed graph in memory into an equivalent one the
+// importer accepts, each rewrite closing one importer gap (the speed rewrites, which the importer
+// does not need, are graph/speed_rewrites.cpp):
 //
 //  1. Constant nodes become initializers (one place to look constants up).
 //  2. NHWC input: the official graph takes [1,S,S,4] and transposes to NCHW after two scalar
@@ -23,7 +25,9 @@
 //     as a constant even when it is omitted.
 //  8. Nodes and initializers nothing reads any more are dropped, with the stale value_info.
 
-#include "precomp.hpp"
+#include "../precomp.hpp"
+#include "graph_rewrites.hpp"
+#include "onnx_graph.hpp"
 
 #include <onnx/onnx_pb.h>
 
@@ -37,112 +41,12 @@ namespace cv {
 namespace mlsd {
 namespace detail {
 
-const onnx::AttributeProto* findAttr(const onnx::NodeProto& node, const char* name)
-{
-    for (const auto& a : node.attribute())
-        if (a.name() == name)
-            return &a;
-    return nullptr;
-}
-
-std::vector<int64_t> intsAttr(const onnx::NodeProto& node, const char* name, std::vector<int64_t> def)
-{
-    const onnx::AttributeProto* a = findAttr(node, name);
-    if (!a)
-        return def;
-    return std::vector<int64_t>(a->ints().begin(), a->ints().end());
-}
-
 namespace {
 
-typedef std::unordered_map<std::string, onnx::TensorProto*> ConstMap;
+using namespace graph;
 
 // M-LSD graphs have 100-200 nodes; a bound keeps hostile files from costing unbounded time.
 const int kMaxNodes = 20000;
-
-[[noreturn]] void fail(const std::string& what, const std::string& msg)
-{
-    CV_Error(Error::StsBadArg, "mlsd: " + what + ": " + msg);
-}
-
-int64_t elementCount(const onnx::TensorProto& t, const std::string& what)
-{
-    int64_t n = 1;
-    for (int64_t d : t.dims())
-    {
-        if (d < 0 || (d > 0 && n > (int64_t(1) << 40) / d))
-            fail(what, "tensor '" + t.name() + "' declares an invalid or huge shape");
-        n *= d;
-    }
-    return n;
-}
-
-// Values of a numeric constant as doubles; checks that the stored data matches the declared shape.
-std::vector<double> tensorValues(const onnx::TensorProto& t, const std::string& what)
-{
-    const int64_t n = elementCount(t, what);
-    std::vector<double> v;
-    const std::string& raw = t.raw_data();
-    auto need = [&](size_t have, size_t elemSize) {
-        if (have != size_t(n) * elemSize)
-            fail(what, "tensor '" + t.name() + "' holds " + std::to_string(have / std::max<size_t>(elemSize, 1)) +
-                           " values but declares " + std::to_string(n));
-    };
-    switch (t.data_type())
-    {
-    case onnx::TensorProto::FLOAT:
-        if (t.has_raw_data()) { need(raw.size(), 4); v.resize(n); for (int64_t i = 0; i < n; i++) { float f; memcpy(&f, raw.data() + 4 * i, 4); v[i] = f; } }
-        else { need(t.float_data_size(), 1); v.assign(t.float_data().begin(), t.float_data().end()); }
-        break;
-    case onnx::TensorProto::INT64:
-        if (t.has_raw_data()) { need(raw.size(), 8); v.resize(n); for (int64_t i = 0; i < n; i++) { int64_t x; memcpy(&x, raw.data() + 8 * i, 8); v[i] = double(x); } }
-        else { need(t.int64_data_size(), 1); v.assign(t.int64_data().begin(), t.int64_data().end()); }
-        break;
-    case onnx::TensorProto::INT32:
-        if (t.has_raw_data()) { need(raw.size(), 4); v.resize(n); for (int64_t i = 0; i < n; i++) { int32_t x; memcpy(&x, raw.data() + 4 * i, 4); v[i] = x; } }
-        else { need(t.int32_data_size(), 1); v.assign(t.int32_data().begin(), t.int32_data().end()); }
-        break;
-    default:
-        fail(what, "constant '" + t.name() + "' has an unsupported data type " + std::to_string(t.data_type()));
-    }
-    return v;
-}
-
-onnx::TensorProto makeTensor(const std::string& name, int dataType, const std::vector<double>& values)
-{
-    onnx::TensorProto t;
-    t.set_name(name);
-    t.set_data_type(dataType);
-    t.add_dims(int64_t(values.size()));
-    for (double x : values)
-    {
-        if (dataType == onnx::TensorProto::FLOAT) t.add_float_data(float(x));
-        else if (dataType == onnx::TensorProto::INT64) t.add_int64_data(int64_t(x));
-        else t.add_int32_data(int32_t(x));
-    }
-    return t;
-}
-
-std::vector<int64_t> tensorShape(const onnx::ValueInfoProto& vi)
-{
-    std::vector<int64_t> dims;
-    if (!vi.type().has_tensor_type() || !vi.type().tensor_type().has_shape())
-        return dims;
-    for (const auto& d : vi.type().tensor_type().shape().dim())
-        dims.push_back(d.has_dim_value() ? d.dim_value() : -1);
-    return dims;
-}
-
-void setTensorShape(onnx::ValueInfoProto& vi, const std::vector<int64_t>& dims)
-{
-    auto* shape = vi.mutable_type()->mutable_tensor_type()->mutable_shape();
-    shape->clear_dim();
-    for (int64_t d : dims)
-    {
-        if (d >= 0) shape->add_dim()->set_dim_value(d);
-        else shape->add_dim()->set_dim_param("?");
-    }
-}
 
 class Normalizer
 {
@@ -167,7 +71,6 @@ public:
         foldConstantSplitConcat();
         clipInputsToAttributes();
         padDropDefaultValue();
-        padIntoConvolution();
         resizeSizesToScales();
         prune();
         g.clear_value_info();
@@ -180,7 +83,7 @@ private:
     onnx::ModelProto& model;
     onnx::GraphProto& g;
     std::string what;
-    ConstMap consts;
+    Initializers consts;
     std::string inputName;
     bool inputNHWC = false;
     ModelInfo info;
@@ -265,12 +168,7 @@ private:
         }
     }
 
-    void indexConstants()
-    {
-        consts.clear();
-        for (auto& t : *g.mutable_initializer())
-            consts[t.name()] = &t;
-    }
+    void indexConstants() { consts = initializers(g); }
 
     bool isConst(const std::string& name) const { return consts.count(name) != 0; }
 
@@ -335,31 +233,13 @@ private:
         setTensorShape(*mut, {1, info.inputChannels, info.inputSize.height, info.inputSize.width});
     }
 
-    std::vector<onnx::NodeProto*> consumers(const std::string& tensor)
-    {
-        std::vector<onnx::NodeProto*> r;
-        for (auto& n : *g.mutable_node())
-            for (const auto& in : n.input())
-                if (in == tensor) { r.push_back(&n); break; }
-        return r;
-    }
-
-    void renameInputs(const std::string& from, const std::string& to)
-    {
-        for (auto& n : *g.mutable_node())
-            for (auto& in : *n.mutable_input())
-                if (in == from) in = to;
-        for (auto& out : *g.mutable_output())
-            if (out.name() == from) out.set_name(to);
-    }
-
     // Scalar element-wise ops commute with a transpose, so the Transpose that follows them can go.
     void dropInputTranspose()
     {
         std::string cur = inputName;
         for (int step = 0; step < 8; step++)
         {
-            std::vector<onnx::NodeProto*> c = consumers(cur);
+            std::vector<onnx::NodeProto*> c = consumers(g, cur);
             if (c.size() != 1)
                 break;
             onnx::NodeProto* n = c[0];
@@ -371,7 +251,7 @@ private:
                 std::string out = n->output(0), in = n->input(0);
                 for (int i = 0; i < g.node_size(); i++)
                     if (&g.node(i) == n) { g.mutable_node()->DeleteSubrange(i, 1); break; }
-                renameInputs(out, in);
+                renameInputs(g, out, in);
                 return;
             }
             bool scalarOp = (op == "Mul" || op == "Sub" || op == "Add" || op == "Div") && n->input_size() == 2 &&
@@ -384,14 +264,6 @@ private:
                    "as in the official export; this layout is not supported");
     }
 
-    const onnx::NodeProto* producer(const std::string& tensor) const
-    {
-        for (const auto& n : g.node())
-            for (const auto& out : n.output())
-                if (out == tensor) return &n;
-        return nullptr;
-    }
-
     // The official graph's outputs read the 16-map tensor through Slice (+ Transpose); a PyTorch
     // export outputs that tensor itself.
     void cutAtMapOutput()
@@ -402,9 +274,9 @@ private:
         if (outs.count("offsets") && outs.count("scores"))
         {
             info.officialLayout = true;
-            const onnx::NodeProto* n = producer("offsets");
+            const onnx::NodeProto* n = producer(g, "offsets");
             while (n && n->op_type() == "Transpose")
-                n = producer(n->input(0));
+                n = producer(g, n->input(0));
             if (!n || n->op_type() != "Slice" || n->input_size() < 4 || !isConst(n->input(1)) || !isConst(n->input(3)))
                 fail(what, "output 'offsets' is not a channel slice of the map tensor as in the official export");
             // Channels 8..11 (start dx, dy, end dx, dy) on NCHW axis 1.
@@ -513,64 +385,6 @@ private:
         }
     }
 
-    // tf2onnx writes TensorFlow's SAME padding of the stride-2 3x3 convolutions as a Pad node (or
-    // as pads 0, 0, 1, 1 on the stem Conv) that OpenCV's importer runs as a Padding layer copying
-    // the whole tensor: 9% of the tiny model's time. Its importer also takes auto_pad = SAME_UPPER
-    // as TensorFlow's SAME, which for a 3x3 stride-2 kernel on an even size is exactly those pads
-    // (0 before, 1 after), computed by the convolution itself; M-LSD's input sizes are multiples
-    // of 32, so every stride-2 input is even.
-    void padIntoConvolution()
-    {
-        auto isSameUpper = [&](const onnx::NodeProto& conv, const std::vector<int64_t>& pads) {
-            const onnx::AttributeProto* autoPad = findAttr(conv, "auto_pad");
-            return conv.op_type() == "Conv" && (!autoPad || autoPad->s() == "NOTSET") &&
-                   pads == std::vector<int64_t>{0, 0, 1, 1} &&
-                   intsAttr(conv, "kernel_shape", {}) == std::vector<int64_t>{3, 3} &&
-                   intsAttr(conv, "strides", {1, 1}) == std::vector<int64_t>{2, 2} &&
-                   intsAttr(conv, "dilations", {1, 1}) == std::vector<int64_t>{1, 1};
-        };
-        auto setSameUpper = [](onnx::NodeProto& conv) {
-            for (int k = conv.attribute_size() - 1; k >= 0; k--)
-                if (conv.attribute(k).name() == "pads" || conv.attribute(k).name() == "auto_pad")
-                    conv.mutable_attribute()->DeleteSubrange(k, 1);
-            onnx::AttributeProto* a = conv.add_attribute();
-            a->set_name("auto_pad");
-            a->set_type(onnx::AttributeProto::STRING);
-            a->set_s("SAME_UPPER");
-        };
-        bool merged = false;
-        for (auto& n : *g.mutable_node())
-        {
-            if (n.op_type() == "Conv")
-            {
-                if (isSameUpper(n, intsAttr(n, "pads", {0, 0, 0, 0})))
-                    setSameUpper(n);
-                continue;
-            }
-            if (n.op_type() != "Pad" || n.input_size() != 2 || !isConst(n.input(1)))
-                continue;
-            const onnx::AttributeProto* mode = findAttr(n, "mode");
-            if (mode && mode->s() != "constant")
-                continue;
-            const std::vector<double> pads = tensorValues(*consts[n.input(1)], what);  // NCHW begins, then ends
-            if (pads.size() != 8)
-                continue;
-            const std::vector<int64_t> spatial = {int64_t(pads[2]), int64_t(pads[3]), int64_t(pads[6]), int64_t(pads[7])};
-            std::vector<onnx::NodeProto*> users = consumers(n.output(0));
-            bool isOutput = false;
-            for (const auto& o : g.output()) isOutput = isOutput || o.name() == n.output(0);
-            if (pads[0] || pads[1] || pads[4] || pads[5] || users.size() != 1 || isOutput ||
-                users[0]->input(0) != n.output(0) || !isSameUpper(*users[0], spatial) ||
-                intsAttr(*users[0], "pads", {0, 0, 0, 0}) != std::vector<int64_t>{0, 0, 0, 0})
-                continue;
-            setSameUpper(*users[0]);
-            users[0]->set_input(0, n.input(0));
-            merged = true;
-        }
-        if (merged)
-            prune();
-    }
-
     void clipInputsToAttributes()
     {
         for (auto& n : *g.mutable_node())
@@ -665,11 +479,11 @@ private:
             onnx::NodeProto& n = *g.mutable_node(i);
             if (n.op_type() != "Resize" || n.input_size() < 4 || n.input(3).empty() || isConst(n.input(3)))
                 continue;
-            const onnx::NodeProto* concat = producer(n.input(3));
+            const onnx::NodeProto* concat = producer(g, n.input(3));
             if (!concat || concat->op_type() != "Concat" || concat->input_size() != 2 || !isConst(concat->input(1)))
                 fail(what, "Resize node '" + n.name() + "' computes its sizes in a way the loader does not know");
-            const onnx::NodeProto* slice = producer(concat->input(0));
-            const onnx::NodeProto* shape = slice && slice->op_type() == "Slice" ? producer(slice->input(0)) : nullptr;
+            const onnx::NodeProto* slice = producer(g, concat->input(0));
+            const onnx::NodeProto* shape = slice && slice->op_type() == "Slice" ? producer(g, slice->input(0)) : nullptr;
             if (!shape || shape->op_type() != "Shape" || shape->input(0) != n.input(0))
                 fail(what, "Resize node '" + n.name() + "' takes sizes that are not its input's N, C and a constant H, W");
             std::vector<double> target = tensorValues(*consts[concat->input(1)], what);
@@ -705,34 +519,9 @@ private:
     // Keep only the nodes the output depends on, and the initializers they read.
     void prune()
     {
-        std::unordered_set<std::string> live;
-        for (const auto& o : g.output()) live.insert(o.name());
-        std::vector<bool> keep(g.node_size(), false);
-        for (int i = g.node_size() - 1; i >= 0; i--)
-        {
-            const onnx::NodeProto& n = g.node(i);
-            bool needed = false;
-            for (const auto& out : n.output()) needed = needed || live.count(out);
-            if (!needed) continue;
-            keep[i] = true;
-            for (const auto& in : n.input()) live.insert(in);
-        }
-        google::protobuf::RepeatedPtrField<onnx::NodeProto> kept;
-        for (int i = 0; i < g.node_size(); i++)
-            if (keep[i]) kept.Add()->Swap(g.mutable_node(i));
-        g.mutable_node()->Swap(&kept);
-
-        google::protobuf::RepeatedPtrField<onnx::TensorProto> inits;
-        for (auto& t : *g.mutable_initializer())
-            if (live.count(t.name())) inits.Add()->Swap(&t);
-        g.mutable_initializer()->Swap(&inits);
-        // Initializers listed as graph inputs (older exporters) go with them.
-        google::protobuf::RepeatedPtrField<onnx::ValueInfoProto> ins;
-        for (auto& in : *g.mutable_input())
-            if (in.name() == inputName || live.count(in.name())) ins.Add()->Swap(&in);
-        g.mutable_input()->Swap(&ins);
+        const int left = graph::prune(g, inputName);
         indexConstants();
-        if (g.node_size() == 0)
+        if (left == 0)
             fail(what, "no node computes the map output");
     }
 

@@ -1,18 +1,34 @@
 // This file is part of the mlsd module, an OpenCV contrib-style module.
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 
-// What conv_layer.cpp hands to the per-instruction-set kernels (conv_kernel.hpp): plain
-// pointers and sizes, nothing from OpenCV (see the kernel header for why).
+// The fast convolution layer's interface inside the module: the op type and attributes the graph
+// rewrite (graph/speed_rewrites.cpp) gives the nodes it runs, and what the layer
+// (fast_convolution_layer.cpp) hands to the per-instruction-set kernels
+// (fast_convolution_kernel.hpp): plain pointers and sizes, nothing from OpenCV (this header is
+// included by the files built with -m flags; see the kernel header for why).
 
-#ifndef OPENCV_MLSD_CONV_PROBLEM_HPP
-#define OPENCV_MLSD_CONV_PROBLEM_HPP
+#ifndef OPENCV_MLSD_FAST_CONVOLUTION_HPP
+#define OPENCV_MLSD_FAST_CONVOLUTION_HPP
 
 #include <cstddef>
 
 namespace cv {
 namespace mlsd {
 namespace detail {
-namespace fastconv {
+
+//! The op type of the nodes the layer runs. Attributes: mlsd_dilation (of a 3x3; 1 for a 1x1),
+//! mlsd_activation (fast_convolution::Activation, applied before the residual), mlsd_residual
+//! (1: the node's last input is added to the output).
+const char* const kFastConvolutionOp = "MlsdFastConvolution";
+
+//! Whether a kernel runs on this CPU, and its name ("AVX-512", "AVX2", "none").
+bool fastConvolutionAvailable();
+const char* fastConvolutionKernel();
+
+//! Registers the layer with cv::dnn's LayerFactory under kFastConvolutionOp (once, thread-safe).
+void registerFastConvolutionLayer();
+
+namespace fast_convolution {
 
 enum Activation { ACT_NONE = 0, ACT_RELU = 1, ACT_RELU6 = 2 };
 
@@ -34,7 +50,7 @@ struct Problem
 // Output tile side of the Winograd convolution, F(kWinogradM x kWinogradM, 3x3).
 const int kWinogradM = 4;
 
-// One chunk of tile rows of a Winograd F(4x4, 3x3) convolution (conv_kernel.hpp).
+// One chunk of tile rows of a Winograd F(4x4, 3x3) convolution (fast_convolution_kernel.hpp).
 struct WinogradChunk
 {
     // Input: cin planes, planeStride apart, of padded rows rowLen apart, each row in m phases
@@ -73,6 +89,7 @@ struct Kernel
 Kernel kernelAvx512();
 Kernel kernelAvx2();
 
-}}}} // namespace cv::mlsd::detail::fastconv
+} // namespace fast_convolution
+}}} // namespace cv::mlsd::detail
 
 #endif

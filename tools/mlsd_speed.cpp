@@ -6,7 +6,7 @@
 // Output: whitespace-separated records, one per line (see scripts/speed_compare.sh).
 
 #include "opencv2/mlsd.hpp"
-#include "../src/mlsd_stages.hpp"
+#include "../modules/mlsd/src/mlsd_stages.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #ifdef HAVE_OPENCV_XIMGPROC
@@ -103,7 +103,7 @@ double convGflop(cv::dnn::Net& net, const cv::dnn::MatShape& input)
     for (size_t i = 0; i < ids.size(); i++)
     {
         cv::Ptr<cv::dnn::Layer> layer = net.getLayer(ids[i]);
-        if ((layer->type != "Convolution" && layer->type != "MlsdConv") || layer->blobs.empty() || outs[i].empty() ||
+        if ((layer->type != "Convolution" && layer->type != "MlsdFastConvolution") || layer->blobs.empty() || outs[i].empty() ||
             outs[i][0].size() != 4)
             continue;
         flop += 2.0 * double(layer->blobs[0].total()) * outs[i][0][2] * outs[i][0][3];
@@ -139,7 +139,7 @@ int main(int argc, char** argv)
     try
     {
         std::printf("peak_gflops %d %.1f\n", threads, fmaPeakGflops(threads));
-        std::printf("kernel %s\n", cv::mlsd::detail::customConvolutionKernel());
+        std::printf("kernel %s\n", cv::mlsd::detail::fastConvolutionKernel());
         for (const char* key : {"320x320_tiny", "320x320_large", "512x512_tiny", "512x512_large"})
         {
             const std::string path = models + "/mlsd_" + key + ".onnx";
@@ -148,9 +148,9 @@ int main(int argc, char** argv)
             const double detectMs = medianMs(runs, [&] { lsd->detect(img, lines); });
 
             cv::mlsd::detail::ModelInfo info;
-            // The network as detect() runs it (custom convolution layers where the CPU allows),
+            // The network as detect() runs it (fast convolution layers where the CPU allows),
             // and with cv::dnn's own layers only, timed alternately.
-            cv::dnn::Net net = cv::mlsd::detail::loadModel(path, info, cv::mlsd::detail::useCustomConvolution(cv::mlsd::LineSegmentDetector::Params()));
+            cv::dnn::Net net = cv::mlsd::detail::loadModel(path, info, cv::mlsd::detail::useFastConvolution(cv::mlsd::LineSegmentDetector::Params()));
             cv::dnn::Net stock = cv::mlsd::detail::loadModel(path, info, false);
             cv::Mat blob, maps;
             const double preMs = medianMs(runs, [&] { cv::mlsd::detail::makeInputBlob(img, info.inputSize, info.inputChannels, blob); });

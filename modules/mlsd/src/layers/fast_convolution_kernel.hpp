@@ -1,8 +1,8 @@
 // This file is part of the mlsd module, an OpenCV contrib-style module.
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 
-// The register-blocked convolution kernel behind conv_layer.cpp (3x3, plain or dilated, and 1x1,
-// stride 1), as a template of the vector width. It is compiled once per instruction set (conv_avx2.cpp, conv_avx512.cpp,
+// The register-blocked convolution kernel behind fast_convolution_layer.cpp (3x3, plain or dilated, and 1x1,
+// stride 1), as a template of the vector width. It is compiled once per instruction set (fast_convolution_avx2.cpp, fast_convolution_avx512.cpp,
 // each with its own -m flags) and picked at run time, so it uses GCC/Clang vector extensions on
 // plain pointers and includes no OpenCV header: inline OpenCV code built with AVX-512 flags could
 // otherwise be linked into code that runs on CPUs without them.
@@ -15,17 +15,17 @@
 // positions with x >= W are computed and thrown away (2% of the work at W = 256, 17% at 20).
 // A 1x1 convolution (TAPS = 1) needs no padding: it reads and writes the planes as they are.
 
-#ifndef OPENCV_MLSD_CONV_KERNEL_HPP
-#define OPENCV_MLSD_CONV_KERNEL_HPP
+#ifndef OPENCV_MLSD_FAST_CONVOLUTION_KERNEL_HPP
+#define OPENCV_MLSD_FAST_CONVOLUTION_KERNEL_HPP
 
-#include "conv_problem.hpp"
+#include "fast_convolution.hpp"
 
 #include <cstring>
 
 namespace cv {
 namespace mlsd {
 namespace detail {
-namespace fastconv {
+namespace fast_convolution {
 
 // The vector types, spelled out per width: an attribute that depends on a template parameter
 // would be dropped where the type is passed on as a template argument.
@@ -35,10 +35,9 @@ template <> struct Vec<16> { typedef float type __attribute__((vector_size(64)))
 
 // VEC floats per vector, MR output channels x NR vectors of positions per tile: MR * NR
 // accumulators stay in registers (AVX-512: 8 x 3 = 24 of its 32; AVX2: 6 x 2 = 12 of its 16, as
-// 4 x 3 leaves the compiler no register to spare and runs 5x slower, measured). All input
-// channels go through the accumulators in one pass: chunking them (16 or 32 at a time, partial
-// sums kept in the output) measured 5-10% slower on the development machine, whose 1 MiB L2
-// holds a 128-channel tile's inputs and weights.
+// 4 x 3 leaves the compiler no register to spare and spills). All input channels go through the
+// accumulators in one pass: chunking them (partial sums kept in the output) was slower where the
+// L2 holds a 128-channel tile's inputs and weights (doc/performance.md, "tried and dropped").
 template <int VEC, int MR, int NR, int TAPS>
 void runTiles(const Problem& p, int tileBegin, int tileEnd)
 {
@@ -103,8 +102,7 @@ void runTiles(const Problem& p, int tileBegin, int tileEnd)
 // tiles at a time along a tile row: the padded input rows are stored split into M = 4 phases
 // (P_r[k] = padded column M k + r), so column j of tiles tx..tx+VEC-1 is the vector
 // P_{j % M}[tx + j / M ..]; output rows are written in phases the same way and interleaved when
-// copied out. F(2x2, 3x3) was measured too (doc/performance.md): it beat both only for 128
-// channels at 32x32, where the direct kernel is used.
+// copied out. (F(2x2, 3x3) was tried and dropped, doc/performance.md.)
 //
 // B^T = [4 0 -5 0 1 0; 0 -4 -4 1 1 0; 0 4 -4 -1 1 0; 0 -2 -1 2 1 0; 0 2 -1 -2 1 0; 0 4 0 -5 0 1],
 // A^T = [1 1 1 1 1 0; 0 1 -1 2 -2 0; 0 1 1 4 4 0; 0 1 -1 8 -8 1].
@@ -217,6 +215,6 @@ void winogradOutput(const WinogradChunk& w)
     }
 }
 
-}}}} // namespace cv::mlsd::detail::fastconv
+}}}} // namespace cv::mlsd::detail::fast_convolution
 
 #endif

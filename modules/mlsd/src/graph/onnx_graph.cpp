@@ -1,0 +1,236 @@
+// This file is part of the mlsd module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+
+#include "../precomp.hpp"
+#include "onnx_graph.hpp"
+
+#include <cstring>
+#include <unordered_set>
+
+namespace cv {
+namespace mlsd {
+namespace detail {
+namespace graph {
+
+[[noreturn]] void fail(const std::string& what, const std::string& msg)
+{
+    CV_Error(Error::StsBadArg, "mlsd: " + what + ": " + msg);
+}
+
+const onnx::AttributeProto* findAttr(const onnx::NodeProto& node, const char* name)
+{
+    for (const auto& a : node.attribute())
+        if (a.name() == name)
+            return &a;
+    return nullptr;
+}
+
+std::vector<int64_t> intsAttr(const onnx::NodeProto& node, const char* name, std::vector<int64_t> def)
+{
+    const onnx::AttributeProto* a = findAttr(node, name);
+    if (!a)
+        return def;
+    return std::vector<int64_t>(a->ints().begin(), a->ints().end());
+}
+
+onnx::AttributeProto intAttr(const char* name, int64_t v)
+{
+    onnx::AttributeProto a;
+    a.set_name(name);
+    a.set_type(onnx::AttributeProto::INT);
+    a.set_i(v);
+    return a;
+}
+
+int64_t elementCount(const onnx::TensorProto& t, const std::string& what)
+{
+    int64_t n = 1;
+    for (int64_t d : t.dims())
+    {
+        if (d < 0 || (d > 0 && n > (int64_t(1) << 40) / d))
+            fail(what, "tensor '" + t.name() + "' declares an invalid or huge shape");
+        n *= d;
+    }
+    return n;
+}
+
+// Values of a numeric constant as doubles; checks that the stored data matches the declared shape.
+std::vector<double> tensorValues(const onnx::TensorProto& t, const std::string& what)
+{
+    const int64_t n = elementCount(t, what);
+    std::vector<double> v;
+    const std::string& raw = t.raw_data();
+    auto need = [&](size_t have, size_t elemSize) {
+        if (have != size_t(n) * elemSize)
+            fail(what, "tensor '" + t.name() + "' holds " + std::to_string(have / std::max<size_t>(elemSize, 1)) +
+                           " values but declares " + std::to_string(n));
+    };
+    switch (t.data_type())
+    {
+    case onnx::TensorProto::FLOAT:
+        if (t.has_raw_data()) { need(raw.size(), 4); v.resize(n); for (int64_t i = 0; i < n; i++) { float f; memcpy(&f, raw.data() + 4 * i, 4); v[i] = f; } }
+        else { need(t.float_data_size(), 1); v.assign(t.float_data().begin(), t.float_data().end()); }
+        break;
+    case onnx::TensorProto::INT64:
+        if (t.has_raw_data()) { need(raw.size(), 8); v.resize(n); for (int64_t i = 0; i < n; i++) { int64_t x; memcpy(&x, raw.data() + 8 * i, 8); v[i] = double(x); } }
+        else { need(t.int64_data_size(), 1); v.assign(t.int64_data().begin(), t.int64_data().end()); }
+        break;
+    case onnx::TensorProto::INT32:
+        if (t.has_raw_data()) { need(raw.size(), 4); v.resize(n); for (int64_t i = 0; i < n; i++) { int32_t x; memcpy(&x, raw.data() + 4 * i, 4); v[i] = x; } }
+        else { need(t.int32_data_size(), 1); v.assign(t.int32_data().begin(), t.int32_data().end()); }
+        break;
+    default:
+        fail(what, "constant '" + t.name() + "' has an unsupported data type " + std::to_string(t.data_type()));
+    }
+    return v;
+}
+
+onnx::TensorProto makeTensor(const std::string& name, int dataType, const std::vector<double>& values)
+{
+    onnx::TensorProto t;
+    t.set_name(name);
+    t.set_data_type(dataType);
+    t.add_dims(int64_t(values.size()));
+    for (double x : values)
+    {
+        if (dataType == onnx::TensorProto::FLOAT) t.add_float_data(float(x));
+        else if (dataType == onnx::TensorProto::INT64) t.add_int64_data(int64_t(x));
+        else t.add_int32_data(int32_t(x));
+    }
+    return t;
+}
+
+std::vector<int64_t> tensorShape(const onnx::ValueInfoProto& vi)
+{
+    std::vector<int64_t> dims;
+    if (!vi.type().has_tensor_type() || !vi.type().tensor_type().has_shape())
+        return dims;
+    for (const auto& d : vi.type().tensor_type().shape().dim())
+        dims.push_back(d.has_dim_value() ? d.dim_value() : -1);
+    return dims;
+}
+
+void setTensorShape(onnx::ValueInfoProto& vi, const std::vector<int64_t>& dims)
+{
+    auto* shape = vi.mutable_type()->mutable_tensor_type()->mutable_shape();
+    shape->clear_dim();
+    for (int64_t d : dims)
+    {
+        if (d >= 0) shape->add_dim()->set_dim_value(d);
+        else shape->add_dim()->set_dim_param("?");
+    }
+}
+
+Initializers initializers(onnx::GraphProto& g)
+{
+    Initializers r;
+    for (auto& t : *g.mutable_initializer())
+        r[t.name()] = &t;
+    return r;
+}
+
+const onnx::NodeProto* producer(const onnx::GraphProto& g, const std::string& tensor)
+{
+    for (const auto& n : g.node())
+        for (const auto& out : n.output())
+            if (out == tensor) return &n;
+    return nullptr;
+}
+
+std::unordered_map<std::string, int> producerIndex(const onnx::GraphProto& g)
+{
+    std::unordered_map<std::string, int> r;
+    for (int i = 0; i < g.node_size(); i++)
+        for (const auto& o : g.node(i).output())
+            r[o] = i;
+    return r;
+}
+
+std::vector<onnx::NodeProto*> consumers(onnx::GraphProto& g, const std::string& tensor)
+{
+    std::vector<onnx::NodeProto*> r;
+    for (auto& n : *g.mutable_node())
+        for (const auto& in : n.input())
+            if (in == tensor) { r.push_back(&n); break; }
+    return r;
+}
+
+std::unordered_map<std::string, int> useCounts(const onnx::GraphProto& g)
+{
+    std::unordered_map<std::string, int> uses;
+    for (const auto& n : g.node())
+        for (const auto& in : n.input())
+            uses[in]++;
+    for (const auto& o : g.output())
+        uses[o.name()] += 2;
+    return uses;
+}
+
+bool isGraphOutput(const onnx::GraphProto& g, const std::string& tensor)
+{
+    for (const auto& o : g.output())
+        if (o.name() == tensor) return true;
+    return false;
+}
+
+void renameInputs(onnx::GraphProto& g, const std::string& from, const std::string& to)
+{
+    for (auto& n : *g.mutable_node())
+        for (auto& in : *n.mutable_input())
+            if (in == from) in = to;
+    for (auto& out : *g.mutable_output())
+        if (out.name() == from) out.set_name(to);
+}
+
+void deleteNodes(onnx::GraphProto& g, std::vector<int> indices)
+{
+    std::sort(indices.begin(), indices.end());
+    for (int j = int(indices.size()) - 1; j >= 0; j--)
+        g.mutable_node()->DeleteSubrange(indices[j], 1);
+}
+
+int prune(onnx::GraphProto& g, const std::string& imageInput)
+{
+    std::unordered_set<std::string> live;
+    for (const auto& o : g.output()) live.insert(o.name());
+    std::vector<bool> keep(g.node_size(), false);
+    for (int i = g.node_size() - 1; i >= 0; i--)
+    {
+        const onnx::NodeProto& n = g.node(i);
+        bool needed = false;
+        for (const auto& out : n.output()) needed = needed || live.count(out);
+        if (!needed) continue;
+        keep[i] = true;
+        for (const auto& in : n.input()) live.insert(in);
+    }
+    google::protobuf::RepeatedPtrField<onnx::NodeProto> kept;
+    for (int i = 0; i < g.node_size(); i++)
+        if (keep[i]) kept.Add()->Swap(g.mutable_node(i));
+    g.mutable_node()->Swap(&kept);
+
+    google::protobuf::RepeatedPtrField<onnx::TensorProto> inits;
+    for (auto& t : *g.mutable_initializer())
+        if (live.count(t.name())) inits.Add()->Swap(&t);
+    g.mutable_initializer()->Swap(&inits);
+    // Initializers listed as graph inputs (older exporters) go with them.
+    google::protobuf::RepeatedPtrField<onnx::ValueInfoProto> ins;
+    for (auto& in : *g.mutable_input())
+        if (in.name() == imageInput || live.count(in.name())) ins.Add()->Swap(&in);
+    g.mutable_input()->Swap(&ins);
+    return g.node_size();
+}
+
+
+std::string imageInput(const onnx::GraphProto& g)
+{
+    std::unordered_set<std::string> inits;
+    for (const auto& t : g.initializer())
+        inits.insert(t.name());
+    std::string name;
+    int count = 0;
+    for (const auto& in : g.input())
+        if (!inits.count(in.name())) { name = in.name(); count++; }
+    return count == 1 ? name : std::string();
+}
+
+}}}} // namespace cv::mlsd::detail::graph

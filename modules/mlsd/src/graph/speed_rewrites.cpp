@@ -1,0 +1,189 @@
+// This file is part of the mlsd module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+
+// The speed rewrites: changes to the normalised graph that the importer does not need but that
+// make the network faster, each with what it saves.
+//  1. padIntoConvolution: TensorFlow's SAME padding written as a Pad node (or as pads 0,0,1,1)
+//     becomes the convolution's own auto_pad = SAME_UPPER.
+//  2. routeFastConvolutions: dense stride-1 3x3 and 1x1 convolutions go to the module's fast
+//     convolution layer (layers/fast_convolution_layer.cpp), with a following Relu / Clip(0, 6)
+//     and a residual Add fused into them.
+
+#include "../precomp.hpp"
+#include "graph_rewrites.hpp"
+#include "onnx_graph.hpp"
+#include "../layers/fast_convolution.hpp"
+
+#include <onnx/onnx_pb.h>
+
+namespace cv {
+namespace mlsd {
+namespace detail {
+
+using namespace graph;
+
+// tf2onnx writes TensorFlow's SAME padding of the stride-2 3x3 convolutions as a Pad node (or
+// as pads 0, 0, 1, 1 on the stem Conv) that OpenCV's importer runs as a Padding layer copying
+// the whole tensor (doc/performance.md has its cost). Its importer also takes auto_pad = SAME_UPPER
+// as TensorFlow's SAME, which for a 3x3 stride-2 kernel on an even size is exactly those pads
+// (0 before, 1 after), computed by the convolution itself; M-LSD's input sizes are multiples
+// of 32, so every stride-2 input is even.
+int padIntoConvolution(onnx::GraphProto& g, const std::string& what)
+{
+    Initializers consts = initializers(g);
+    auto isConst = [&consts](const std::string& name) { return consts.count(name) != 0; };
+    auto isSameUpper = [&](const onnx::NodeProto& conv, const std::vector<int64_t>& pads) {
+        const onnx::AttributeProto* autoPad = findAttr(conv, "auto_pad");
+        return conv.op_type() == "Conv" && (!autoPad || autoPad->s() == "NOTSET") &&
+               pads == std::vector<int64_t>{0, 0, 1, 1} &&
+               intsAttr(conv, "kernel_shape", {}) == std::vector<int64_t>{3, 3} &&
+               intsAttr(conv, "strides", {1, 1}) == std::vector<int64_t>{2, 2} &&
+               intsAttr(conv, "dilations", {1, 1}) == std::vector<int64_t>{1, 1};
+    };
+    auto setSameUpper = [](onnx::NodeProto& conv) {
+        for (int k = conv.attribute_size() - 1; k >= 0; k--)
+            if (conv.attribute(k).name() == "pads" || conv.attribute(k).name() == "auto_pad")
+                conv.mutable_attribute()->DeleteSubrange(k, 1);
+        onnx::AttributeProto* a = conv.add_attribute();
+        a->set_name("auto_pad");
+        a->set_type(onnx::AttributeProto::STRING);
+        a->set_s("SAME_UPPER");
+    };
+    int merged = 0;
+    for (auto& n : *g.mutable_node())
+    {
+        if (n.op_type() == "Conv")
+        {
+            if (isSameUpper(n, intsAttr(n, "pads", {0, 0, 0, 0})))
+                setSameUpper(n);
+            continue;
+        }
+        if (n.op_type() != "Pad" || n.input_size() != 2 || !isConst(n.input(1)))
+            continue;
+        const onnx::AttributeProto* mode = findAttr(n, "mode");
+        if (mode && mode->s() != "constant")
+            continue;
+        const std::vector<double> pads = tensorValues(*consts[n.input(1)], what);  // NCHW begins, then ends
+        if (pads.size() != 8)
+            continue;
+        const std::vector<int64_t> spatial = {int64_t(pads[2]), int64_t(pads[3]), int64_t(pads[6]), int64_t(pads[7])};
+        std::vector<onnx::NodeProto*> users = consumers(g, n.output(0));
+        const bool isOutput = isGraphOutput(g, n.output(0));
+        if (pads[0] || pads[1] || pads[4] || pads[5] || users.size() != 1 || isOutput ||
+            users[0]->input(0) != n.output(0) || !isSameUpper(*users[0], spatial) ||
+            intsAttr(*users[0], "pads", {0, 0, 0, 0}) != std::vector<int64_t>{0, 0, 0, 0})
+            continue;
+        setSameUpper(*users[0]);
+        users[0]->set_input(0, n.input(0));
+        merged++;
+    }
+    if (merged)
+        prune(g, imageInput(g));  // the Pads nothing reads any more
+    return merged;
+}
+
+int routeFastConvolutions(onnx::ModelProto& model)
+{
+    CV_TRACE_FUNCTION();
+    if (!fastConvolutionAvailable())
+        return 0;
+    // A graph holding the op type is importable only once the layer is registered.
+    registerFastConvolutionLayer();
+
+    onnx::GraphProto& g = *model.mutable_graph();
+    const Initializers inits = initializers(g);
+    std::unordered_map<std::string, int> uses = useCounts(g);
+
+    int routed = 0;
+    std::vector<int> dropped;
+    for (int i = 0; i < g.node_size(); i++)
+    {
+        onnx::NodeProto& n = *g.mutable_node(i);
+        if (n.op_type() != "Conv" || n.input_size() < 2 || !inits.count(n.input(1)))
+            continue;
+        const onnx::TensorProto& w = *inits.at(n.input(1));
+        const std::vector<int64_t> k = intsAttr(n, "kernel_shape", {w.dims_size() == 4 ? w.dims(2) : 0, w.dims_size() == 4 ? w.dims(3) : 0});
+        const std::vector<int64_t> s = intsAttr(n, "strides", {1, 1}), dil = intsAttr(n, "dilations", {1, 1});
+        const std::vector<int64_t> pads = intsAttr(n, "pads", {0, 0, 0, 0});
+        const onnx::AttributeProto* group = findAttr(n, "group");
+        const onnx::AttributeProto* autoPad = findAttr(n, "auto_pad");
+        const bool bias = n.input_size() > 2 && !n.input(2).empty();
+        // 3x3 with "same" padding (pads = dilation), or 1x1 without; stride 1, one group.
+        const bool k3 = k == std::vector<int64_t>{3, 3} && dil.size() == 2 && dil[0] == dil[1] && dil[0] >= 1 &&
+                        dil[0] <= 64 && pads == std::vector<int64_t>(4, dil[0]);
+        const bool k1 = k == std::vector<int64_t>{1, 1} && dil == std::vector<int64_t>{1, 1} &&
+                        pads == std::vector<int64_t>(4, 0);
+        if (w.dims_size() != 4 || w.data_type() != onnx::TensorProto::FLOAT || !(k3 || k1) ||
+            s != std::vector<int64_t>{1, 1} || (group && group->i() != 1) ||
+            (autoPad && autoPad->s() != "NOTSET") || (bias && !inits.count(n.input(2))) || w.dims(1) < 4)
+            continue;
+
+        int act = fast_convolution::ACT_NONE;
+        if (uses[n.output(0)] == 1)
+        {
+            for (int j = 0; j < g.node_size(); j++)
+            {
+                const onnx::NodeProto& m = g.node(j);
+                if (m.input_size() < 1 || m.input(0) != n.output(0))
+                    continue;
+                const onnx::AttributeProto* lo = findAttr(m, "min");
+                const onnx::AttributeProto* hi = findAttr(m, "max");
+                if (m.op_type() == "Relu")
+                    act = fast_convolution::ACT_RELU;
+                else if (m.op_type() == "Clip" && m.input_size() == 1 && lo && hi && lo->f() == 0.f && hi->f() == 6.f)
+                    act = fast_convolution::ACT_RELU6;
+                if (act != fast_convolution::ACT_NONE)
+                {
+                    n.set_output(0, m.output(0));
+                    dropped.push_back(j);
+                }
+                break;
+            }
+        }
+        const int64_t d = dil[0];
+        n.set_op_type(kFastConvolutionOp);
+        n.clear_attribute();
+        *n.add_attribute() = intAttr("mlsd_dilation", d);
+        *n.add_attribute() = intAttr("mlsd_activation", act);
+        routed++;
+    }
+    deleteNodes(g, dropped);
+
+    // Residual Adds (the encoder's inverted residuals, the decoder's block B) of a routed
+    // convolution's output, used by nothing else, and a tensor computed before that convolution:
+    // the layer adds it as it writes its output, one pass over memory less than an Eltwise layer.
+    std::unordered_map<std::string, int> producer = producerIndex(g);
+    uses = useCounts(g);
+    std::vector<int> adds;
+    for (int i = 0; i < g.node_size(); i++)
+    {
+        const onnx::NodeProto& add = g.node(i);
+        if (add.op_type() != "Add" || add.input_size() != 2 || add.input(0) == add.input(1))
+            continue;
+        for (int k = 0; k < 2; k++)
+        {
+            const std::string& mine = add.input(k);
+            const std::string& other = add.input(1 - k);
+            if (!producer.count(mine) || uses[mine] != 1 || inits.count(other))
+                continue;
+            onnx::NodeProto& conv = *g.mutable_node(producer[mine]);
+            bool fused = false;
+            for (const auto& a : conv.attribute())
+                fused = fused || a.name() == "mlsd_residual";
+            // The other operand must exist when the convolution runs: a graph input, or made by
+            // an earlier node (the importer builds layers in node order).
+            const bool before = !producer.count(other) || producer[other] < producer[mine];
+            if (conv.op_type() != kFastConvolutionOp || fused || !before)
+                continue;
+            conv.add_input(other);
+            *conv.add_attribute() = intAttr("mlsd_residual", 1);
+            conv.set_output(0, add.output(0));
+            adds.push_back(i);
+            break;
+        }
+    }
+    deleteNodes(g, adds);
+    return routed;
+}
+
+}}} // namespace cv::mlsd::detail

@@ -1,0 +1,13 @@
+# Sourced by the shell tests: require_data PATH... skips the test (exit 77, CTest's
+# SKIP_RETURN_CODE) when a path is missing, or fails it where OPENCV_TEST_REQUIRE_DATA=1, as
+# cvtest::findDataFile does for the C++ tests.
+require_data() {
+  local p
+  for p in "$@"; do
+    [ -e "$p" ] && continue
+    case ${OPENCV_TEST_REQUIRE_DATA:-0} in
+      0|OFF|off|false|"") echo "SKIP: missing test data $p (set MLSD_TEST_DATA_PATH / MLSD_MODELS_DIR)"; exit 77 ;;
+      *) echo "FAIL: missing test data $p (OPENCV_TEST_REQUIRE_DATA is set)"; exit 1 ;;
+    esac
+  done
+}
