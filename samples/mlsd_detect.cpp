@@ -2,7 +2,7 @@
 // with an M-LSD model.
 //
 //   mlsd_detect --model M.onnx [--input IMG] [--output out.png] [--json out.json] [--line-map map.png]
-//               [--squares] [--top-squares N] [--preset controlnet] [--score 0.1] [--length 20]
+//               [--squares] [--top-squares N] [--preset controlnet] [--score 0.1] [--length-map 20]
 //               [--topk 200] [--no-clip] [--size S] [--aspect] [--repeat N] [--threads T]
 //   mlsd_detect --model M.onnx --input DIR --output DIR [--jobs N] [--shard i/n]
 //               [--json-lines out.jsonl] [--line-map] [--no-draw] [--squares] ...
@@ -33,7 +33,7 @@ const char* kDefaultImage = "/usr/share/doc/opencv-doc/examples/data/building.jp
 
 const char* kUsage =
     "usage: mlsd_detect --model M.onnx [--input IMG] [--output out.png] [--json out.json] [--line-map map.png]\n"
-    "                   [--squares] [--top-squares N] [--preset controlnet] [--score S] [--length L]\n"
+    "                   [--squares] [--top-squares N] [--preset controlnet] [--score S] [--length-map L]\n"
     "                   [--topk K] [--no-clip] [--size S] [--aspect] [--repeat N] [--threads T]\n"
     "       mlsd_detect --model M.onnx --input DIR --output DIR [--jobs N] [--shard i/n]\n"
     "                   [--json-lines out.jsonl] [--line-map] [--no-draw] [--squares] [other flags as above]\n"
@@ -48,7 +48,7 @@ const char* kUsage =
     "  --preset controlnet  ControlNet's annotator settings: score 0.1, length 0.1, top-K 200, 512x512\n"
     "                input, unclipped; with --aspect its sizing (short side 512, sides multiples of 64)\n"
     "  --score S     keep centres whose score is > S (default 0.10)\n"
-    "  --length L    keep segments longer than L output-map pixels, the official pipeline's unit\n"
+    "  --length-map L  keep segments longer than L output-map pixels, the official pipeline's unit\n"
     "                (default 20; that is 2*L pixels of the network input)\n"
     "  --topk K      consider the K best centres (default 200)\n"
     "  --no-clip     keep segments exactly as the official pipeline returns them, unclipped\n"
@@ -107,7 +107,7 @@ int main(int argc, char** argv)
         else if (a == "--input") input = args.value();
         else if (a == "--output") output = args.value();
         else if (a == "--json") json = args.value();
-        else if (a == "--score" || a == "--length" || a == "--topk" || a == "--size") overrides.emplace_back(a, args.number());
+        else if (a == "--score" || a == "--length-map" || a == "--topk" || a == "--size") overrides.emplace_back(a, args.number());
         else if (a == "--no-clip" || a == "--aspect") overrides.emplace_back(a, 0);
         else if (a == "--repeat") repeat = int(args.number());
         else if (a == "--threads") threads = int(args.number());
@@ -128,7 +128,7 @@ int main(int argc, char** argv)
     for (const auto& o : overrides)
     {
         if (o.first == "--score") params.scoreThreshold = float(o.second);
-        else if (o.first == "--length") params.lengthThreshold = float(2.0 * o.second);
+        else if (o.first == "--length-map") params.lengthThreshold = float(2.0 * o.second);
         else if (o.first == "--topk") params.topK = int(o.second);
         else if (o.first == "--size") params.inputSize = cv::Size(int(o.second), int(o.second));
         else if (o.first == "--no-clip") params.clipToImage = false;

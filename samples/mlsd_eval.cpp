@@ -2,7 +2,7 @@
 // dataset in L-CNN's valid.json form.
 //
 //   mlsd_eval --gt valid.json --images DIR
-//             (--model M.onnx [--preset display|eval] [--topk K] [--score S] [--length L] [--clip]
+//             (--model M.onnx [--preset display|eval] [--topk K] [--score S] [--length-map L] [--clip]
 //              | --predictions P.json | --method lsd|fld)
 //             [--predictions-out P.json]
 //
@@ -38,7 +38,7 @@ using sample::jsonString;
 
 const char* kUsage =
     "usage: mlsd_eval --gt valid.json --images DIR\n"
-    "                 (--model M.onnx [--preset display|eval] [--topk K] [--score S] [--length L] [--clip]\n"
+    "                 (--model M.onnx [--preset display|eval] [--topk K] [--score S] [--length-map L] [--clip]\n"
     "                  [--merge D] [--refine] [--aspect] [--size S]\n"
     "                  | --predictions P.json | --method lsd|fld) [--predictions-out P.json]\n"
     "  --gt J            ground truth, L-CNN's valid.json: [{\"filename\", \"width\", \"height\", \"lines\": [[x1,y1,x2,y2],...]}]\n"
@@ -47,7 +47,7 @@ const char* kUsage =
     "  --preset P        display (default: top-K 200, score > 0.10, length > 20 map px, the official\n"
     "                    pipeline's display settings) or eval (top-K 1000, score > 0, no length\n"
     "                    threshold: the settings that reproduce the paper's sAP)\n"
-    "  --topk/--score/--length   override the preset (length in output-map px, as mlsd_detect)\n"
+    "  --topk/--score/--length-map  override the preset (length in output-map px, as mlsd_detect)\n"
     "  --clip            clip segments to the image (default off: the official raw output)\n"
     "  --merge D         drop near-duplicates: both end points within D network-input px of a better segment\n"
     "  --refine          average end points over the centre's 3x3 neighbours (Params::refineEndpoints)\n"
@@ -125,7 +125,7 @@ int main(int argc, char** argv)
         else if (a == "--preset") preset = args.value();
         else if (a == "--topk") topk = args.number();
         else if (a == "--score") score = args.number();
-        else if (a == "--length") length = args.number();
+        else if (a == "--length-map") length = args.number();
         else if (a == "--clip") clip = true;
         else if (a == "--merge") merge = args.number();
         else if (a == "--refine") refine = true;

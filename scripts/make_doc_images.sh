@@ -24,8 +24,8 @@ h="$img/home.jpg"
 run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --output "$out/home_default.jpg"
 run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --score 0.05 --output "$out/home_score_0.05.jpg"
 run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --score 0.3 --output "$out/home_score_0.3.jpg"
-run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --length 5 --output "$out/home_length_5.jpg"
-run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --length 40 --output "$out/home_length_40.jpg"
+run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --length-map 5 --output "$out/home_length_5.jpg"
+run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --length-map 40 --output "$out/home_length_40.jpg"
 run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --topk 20 --output "$out/home_topk_20.jpg"
 
 # Tutorial: the use cases (box mode, document scanning, ControlNet line maps, folders).

@@ -56,7 +56,9 @@ target_link_libraries(opencv_mlsd
   PUBLIC opencv_core opencv_imgproc opencv_dnn
   PRIVATE onnx_proto)
 target_compile_options(opencv_mlsd PRIVATE -Wall -Wextra)
-set_target_properties(opencv_mlsd PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0 EXPORT_NAME mlsd)
+set_target_properties(opencv_mlsd PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0 EXPORT_NAME mlsd
+  # Installed, the library finds the OpenCV it was linked with where that is not a system folder.
+  INSTALL_RPATH_USE_LINK_PATH TRUE)
 target_include_directories(opencv_mlsd PUBLIC $<INSTALL_INTERFACE:include/opencv4>)
 
 # Install: library, headers beside OpenCV's (include/opencv4/opencv2/mlsd.hpp), a CMake package
@@ -76,5 +78,12 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mlsdConfigVersion.c
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mlsdConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/mlsdConfigVersion.cmake
         DESTINATION ${mlsd_cmake_dir})
-configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/mlsd.pc.in ${CMAKE_CURRENT_BINARY_DIR}/mlsd.pc @ONLY)
+file(RELATIVE_PATH MLSD_PC_TO_PREFIX "${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig" "${CMAKE_INSTALL_PREFIX}")
+set(MLSD_OPENCV_CFLAGS "")
+foreach(d IN LISTS OpenCV_INCLUDE_DIRS)
+  string(APPEND MLSD_OPENCV_CFLAGS " -I${d}")
+endforeach()
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/mlsd.pc.in ${CMAKE_CURRENT_BINARY_DIR}/mlsd.pc.in @ONLY)
+# The OpenCV libraries' paths are generator expressions (imported targets), resolved here.
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/mlsd.pc INPUT ${CMAKE_CURRENT_BINARY_DIR}/mlsd.pc.in)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mlsd.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

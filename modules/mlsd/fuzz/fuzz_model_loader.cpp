@@ -1,6 +1,7 @@
 // libFuzzer target: the model loader (ONNX parse, graph normalisation, cv::dnn import) on
 // arbitrary bytes. Anything but a cv::Exception from the loader, or a loaded model that does not
-// run, is a bug. Seeded with the released models (see scripts/reliability.sh).
+// run, is a bug. Seeded with small graphs (fuzz/seeds/make_seeds.py) and the regression inputs in
+// fuzz/corpus/model_loader (see scripts/reliability.sh).
 
 #include "opencv2/mlsd.hpp"
 #include "../src/mlsd_stages.hpp"
@@ -13,7 +14,9 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
 {
-    static bool quiet = (cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT), true);
+    // Quiet, and on the calling thread: the seed graphs' tensors are tiny, and thread hand-offs
+    // would cost more than the layers.
+    static bool quiet = (cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT), cv::setNumThreads(0), true);
     (void)quiet;
     std::vector<uchar> bytes(data, data + size);
     cv::mlsd::detail::ModelInfo info;

@@ -174,6 +174,61 @@ TEST(Mlsd_HostileModel, tensor_declaring_a_huge_size)
     EXPECT_NE(msg.find("huge"), std::string::npos) << msg;
 }
 
+// Regression (found by fuzz_model_loader, input kept in fuzz/corpus/model_loader): a Conv whose
+// kernel_shape differs from its weight passed the loader and cv::dnn's shape inference, and
+// asserted in the convolution's finalize() at the first forward pass.
+TEST(Mlsd_HostileModel, conv_attributes_that_contradict_the_weight)
+{
+    std::string msg;
+    onnx::ModelProto k = officialTiny();
+    for (auto& n : *k.mutable_graph()->mutable_node())
+        if (n.op_type() == "Conv")
+        {
+            onnx::AttributeProto* a = n.add_attribute();  // the importer reads the last one
+            a->set_name("kernel_shape");
+            a->set_type(onnx::AttributeProto::INTS);
+            a->add_ints(5);
+            a->add_ints(5);
+            for (int i = n.attribute_size() - 2; i >= 0; i--)
+                if (n.attribute(i).name() == "kernel_shape")
+                    n.mutable_attribute()->DeleteSubrange(i, 1);
+            break;
+        }
+    EXPECT_FALSE(loadsOrExplains(serialize(k), &msg));
+    EXPECT_NE(msg.find("kernel_shape"), std::string::npos) << msg;
+
+    onnx::ModelProto g = officialTiny();
+    for (auto& n : *g.mutable_graph()->mutable_node())
+        if (n.op_type() == "Conv")
+        {
+            onnx_builder::addInt(&n, "group", 7);
+            break;
+        }
+    EXPECT_FALSE(loadsOrExplains(serialize(g), &msg));
+    EXPECT_NE(msg.find("group"), std::string::npos) << msg;
+}
+
+// Regression (found by fuzz_model_loader, input kept in fuzz/corpus/model_loader): a node without
+// inputs on the way to an output was read as if it had one.
+TEST(Mlsd_HostileModel, nodes_without_inputs_or_outputs)
+{
+    std::string msg;
+    onnx::ModelProto m = officialTiny();
+    for (auto& n : *m.mutable_graph()->mutable_node())
+        if (n.op_type() == "Transpose")
+        {
+            n.clear_input();
+            break;
+        }
+    EXPECT_FALSE(loadsOrExplains(serialize(m), &msg));
+    EXPECT_NE(msg.find("has no input"), std::string::npos) << msg;
+
+    onnx::ModelProto o = officialTiny();
+    o.mutable_graph()->mutable_node(3)->clear_output();
+    EXPECT_FALSE(loadsOrExplains(serialize(o), &msg));
+    EXPECT_NE(msg.find("has no output"), std::string::npos) << msg;
+}
+
 TEST(Mlsd_HostileModel, cycle_and_dangling_input)
 {
     onnx::ModelProto cyc = officialTiny();

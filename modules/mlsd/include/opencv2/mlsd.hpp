@@ -63,6 +63,9 @@ public:
     {
         CV_WRAP Params();
 
+        //! @name Decoding: what decodeSegments() reads
+        //! @{
+
         /** Keep a centre only when its score (sigmoid of the centre map, 0..1) is strictly greater
             than this. Official default 0.10. Range [0, 1]. */
         CV_PROP_RW float scoreThreshold;
@@ -93,6 +96,11 @@ public:
             score. */
         CV_PROP_RW bool refineEndpoints;
 
+        //! @}
+
+        //! @name Engine: the network's input size, cv::dnn backend and target, the fast convolution
+        //! @{
+
         /** Network input size; empty (default) is the model's own (320x320 or 512x512). The
             network is fully convolutional, so other sizes work (multiples of 32, up to 4096):
             larger finds finer segments and costs more, roughly in proportion to the area. */
@@ -121,6 +129,7 @@ public:
             ~1e-5 of their range, the segments to 0.01 px (see doc/performance.md). Changing it
             (or backend / target so that the choice changes) in setParams() re-imports the model. */
         CV_PROP_RW bool fastConvolution;
+        //! @}
 
         /** @brief The evaluation preset: top-K 1000, score > 0, no length threshold, no clipping.
             With these settings the official weights reproduce the paper's sAP figures; the

@@ -59,10 +59,12 @@ public:
             fail(what, "the ONNX model has no graph nodes");
         if (g.node_size() > kMaxNodes)
             fail(what, "the graph has " + std::to_string(g.node_size()) + " nodes, far more than M-LSD's");
+        checkArity();
         constantsToInitializers();
         checkInitializers();
         indexConstants();
         checkTopology();
+        checkConvolutions();
         findInput();
         if (inputNHWC)
             dropInputTranspose();
@@ -75,6 +77,7 @@ public:
         prune();
         g.clear_value_info();
         checkOperators();
+        checkChannels();
         countWeights();
         return info;
     }
@@ -87,6 +90,17 @@ private:
     std::string inputName;
     bool inputNHWC = false;
     ModelInfo info;
+
+    // Every rewrite below reads a node's first input and first output: a node without them (no
+    // operator M-LSD uses has none, but Constant's inputs) is refused before any of them runs
+    // (found by fuzz_model_loader: a Transpose without inputs on the way to an output).
+    void checkArity()
+    {
+        for (const auto& n : g.node())
+            if (n.output_size() < 1 || n.output(0).empty() || (n.op_type() != "Constant" && n.input_size() < 1))
+                fail(what, "node '" + n.name() + "' (" + n.op_type() + ") has no " +
+                               (n.output_size() < 1 || n.output(0).empty() ? "output" : "input"));
+    }
 
     void constantsToInitializers()
     {
@@ -136,8 +150,7 @@ private:
     }
 
     // What is left must be operators of an M-LSD network (MobileNetV2 encoder, convolutional
-    // decoder), with constant convolution weights of a sane shape: anything else is not M-LSD,
-    // and is refused here rather than handed to the importer.
+    // decoder): anything else is not M-LSD, and is refused here rather than handed to the importer.
     void checkOperators()
     {
         static const std::set<std::string> allowed = {
@@ -147,6 +160,57 @@ private:
         {
             if (!allowed.count(n.op_type()) || (!n.domain().empty() && n.domain() != "ai.onnx"))
                 fail(what, "node '" + n.name() + "' is a " + n.op_type() + ", which M-LSD graphs do not use (not an M-LSD model?)");
+        }
+    }
+
+    // Channels of every NCHW tensor that can be followed from the input, so that each Conv reads as
+    // many as its weight expects (times its groups): the importer's shape inference does not check
+    // it, and cv::dnn's convolution asserts at the first forward pass (found by fuzz_model_loader).
+    void checkChannels()
+    {
+        std::unordered_map<std::string, int64_t> ch;
+        ch[inputName] = info.inputChannels;
+        auto known = [&ch](const std::string& t) { return ch.count(t) != 0; };
+        for (const auto& n : g.node())
+        {
+            const std::string& op = n.op_type();
+            if (!known(n.input(0)))
+                continue;
+            const int64_t in = ch[n.input(0)];
+            int64_t out = -1;
+            if (op == "Conv")
+            {
+                const onnx::TensorProto& wt = *consts[n.input(1)];
+                const onnx::AttributeProto* group = findAttr(n, "group");
+                const int64_t groups = group ? group->i() : 1;
+                if (wt.dims(1) * groups != in)
+                    fail(what, "Conv node '" + n.name() + "' reads " + std::to_string(in) + " channels, but its weight expects " +
+                                   std::to_string(wt.dims(1)) + " x " + std::to_string(groups) + " group(s)");
+                out = wt.dims(0);
+            }
+            else if (op == "Concat")
+            {
+                const onnx::AttributeProto* axis = findAttr(n, "axis");
+                if (!axis || axis->i() != 1)
+                    continue;
+                out = 0;
+                for (const auto& i : n.input())
+                    out = (out >= 0 && known(i)) ? out + ch[i] : -1;
+            }
+            else if (op == "Relu" || op == "Clip" || op == "Sigmoid" || op == "BatchNormalization" || op == "MaxPool" ||
+                     op == "AveragePool" || op == "Identity" || op == "Pad" || op == "Resize" || op == "Upsample" ||
+                     op == "Add" || op == "Sub" || op == "Mul" || op == "Div")
+                out = in;  // element-wise or spatial (the second operand of Add & co. broadcasts or agrees)
+            if (out >= 0)
+                ch[n.output(0)] = out;
+        }
+    }
+
+    // Every Conv has a constant weight of a sane shape, and attributes that agree with it.
+    void checkConvolutions()
+    {
+        for (const auto& n : g.node())
+        {
             if (n.op_type() != "Conv")
                 continue;
             if (n.input_size() < 2 || !isConst(n.input(1)) || consts[n.input(1)]->dims_size() != 4)
@@ -165,6 +229,17 @@ private:
             for (int64_t v : intsAttr(n, "pads", {0, 0, 0, 0}))
                 if (v < 0 || v > 64)
                     fail(what, "Conv node '" + n.name() + "' has implausible pads");
+            // cv::dnn's shape inference takes these as given and only its convolution's finalize()
+            // asserts on them, at the first forward pass (found by fuzz_model_loader).
+            const std::vector<int64_t> kernel = intsAttr(n, "kernel_shape", {wt.dims(2), wt.dims(3)});
+            if (kernel != std::vector<int64_t>{wt.dims(2), wt.dims(3)})
+                fail(what, "Conv node '" + n.name() + "' declares a kernel_shape that differs from its weight's");
+            if (intsAttr(n, "strides", {1, 1}).size() != 2 || intsAttr(n, "dilations", {1, 1}).size() != 2 ||
+                intsAttr(n, "pads", {0, 0, 0, 0}).size() != 4)
+                fail(what, "Conv node '" + n.name() + "' has strides, dilations or pads of the wrong length");
+            const onnx::AttributeProto* group = findAttr(n, "group");
+            if (group && (group->i() < 1 || wt.dims(0) % group->i() != 0))
+                fail(what, "Conv node '" + n.name() + "' has a group count that does not divide its outputs");
         }
     }
 
