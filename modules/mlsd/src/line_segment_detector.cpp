@@ -148,9 +148,9 @@ public:
         return info.variant;
     }
 
-    // cv::Algorithm persistence: save() / write() store the Params, read() applies them (the
-    // model file is not part of it: it is what the detector was created with).
-    // A FileStorage key (no dots, unlike Feature2D's names) under which save() writes.
+    // cv::Algorithm persistence: save() / write() store the Params under getDefaultName(), a valid
+    // FileStorage key (Feature2D's dotted names are not), and read() applies them. The model file
+    // is not part of it: it is what the detector was created with.
     String getDefaultName() const CV_OVERRIDE { return "mlsd_LineSegmentDetector"; }
     void write(FileStorage& fs) const CV_OVERRIDE
     {
