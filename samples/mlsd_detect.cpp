@@ -4,6 +4,7 @@
 //   mlsd_detect --model M.onnx [--input IMG] [--output out.png] [--json out.json] [--line-map map.png]
 //               [--squares] [--top-squares N] [--preset controlnet] [--score 0.1] [--length-map 20]
 //               [--topk 200] [--no-clip] [--size S] [--aspect] [--repeat N] [--threads T] [--kernel K]
+//               [--precision fp32|int16]
 //   mlsd_detect --model M.onnx --input DIR --output DIR [--jobs N] [--shard i/n]
 //               [--json-lines out.jsonl] [--line-map] [--no-draw] [--squares] ...
 //
@@ -35,6 +36,7 @@ const char* kUsage =
     "usage: mlsd_detect --model M.onnx [--input IMG] [--output out.png] [--json out.json] [--line-map map.png]\n"
     "                   [--squares] [--top-squares N] [--preset controlnet] [--score S] [--length-map L]\n"
     "                   [--topk K] [--no-clip] [--size S] [--aspect] [--repeat N] [--threads T] [--kernel K]\n"
+    "                   [--precision fp32|int16]\n"
     "       mlsd_detect --model M.onnx --input DIR --output DIR [--jobs N] [--shard i/n]\n"
     "                   [--json-lines out.jsonl] [--line-map] [--no-draw] [--squares] [other flags as above]\n"
     "  --model M     M-LSD ONNX model (e.g. models/mlsd_512x512_large.onnx)\n"
@@ -56,6 +58,8 @@ const char* kUsage =
     "  --aspect      run at the image's aspect ratio (longer side kept) instead of stretching\n"
     "  --repeat N    time N detect() calls after 3 warm-ups; prints 'median_ms: <v>' last\n"
     "  --threads T   cv::setNumThreads(T) before detecting (folder mode with --jobs > 1: default 1)\n"
+    "  --precision P fp32 (default) or int16 (Params::precision: the 3x3 convolutions on 8-bit data,\n"
+    "                lossy, needs AVX-512 VNNI; doc/performance.md has its speed and accuracy)\n"
     "  --kernel K    the fast convolution's kernel (Params::fastConvolutionKernel): auto (default), stock\n"
     "                (cv::dnn's own layers), or one this build and CPU have:";  // the list follows, at run time
 
@@ -99,7 +103,7 @@ void parseShard(const std::string& v, int& index, int& count)
 int main(int argc, char** argv)
 {
     sample::toolName() = "mlsd_detect";
-    std::string model, input = kDefaultImage, output, json, lineMap, preset, kernel;
+    std::string model, input = kDefaultImage, output, json, lineMap, preset, kernel, precision;
     cv::mlsd::LineSegmentDetector::Params params;
     int repeat = 0, threads = -1, topSquares = 0;
     bool lineMapFlag = false, noDraw = false, squaresMode = false;
@@ -127,6 +131,7 @@ int main(int argc, char** argv)
         else if (a == "--repeat") repeat = int(args.number());
         else if (a == "--threads") threads = int(args.number());
         else if (a == "--kernel") kernel = args.value();
+        else if (a == "--precision") precision = args.value();
         else if (a == "-h" || a == "--help")
         {
             std::cout << kUsage;
@@ -152,6 +157,10 @@ int main(int argc, char** argv)
         params.fastConvolution = false;
     else if (!kernel.empty())
         params.fastConvolutionKernel = kernel;
+    if (precision == "int16")
+        params.precision = cv::mlsd::LineSegmentDetector::PRECISION_INT16;
+    else if (!precision.empty() && precision != "fp32")
+        die("unknown precision '" + precision + "' (known: fp32, int16)", 2);
     for (const auto& o : overrides)
     {
         if (o.first == "--score") params.scoreThreshold = float(o.second);
@@ -269,7 +278,8 @@ int main(int argc, char** argv)
             }
             std::sort(ms.begin(), ms.end());
             const double median = ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
-            std::printf("kernel: %s\nthreads: %d\nmedian_ms: %.3f\n", kernelName(params).c_str(), cv::getNumThreads(), median);
+            std::printf("kernel: %s\nprecision: %s\nthreads: %d\nmedian_ms: %.3f\n", kernelName(params).c_str(),
+                        params.precision == cv::mlsd::LineSegmentDetector::PRECISION_INT16 ? "int16" : "fp32", cv::getNumThreads(), median);
         }
     }
     catch (const cv::Exception& e)

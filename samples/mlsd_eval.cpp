@@ -39,7 +39,7 @@ using sample::jsonString;
 const char* kUsage =
     "usage: mlsd_eval --gt valid.json --images DIR\n"
     "                 (--model M.onnx [--preset display|eval] [--topk K] [--score S] [--length-map L] [--clip]\n"
-    "                  [--merge D] [--refine] [--aspect] [--size S]\n"
+    "                  [--merge D] [--refine] [--aspect] [--size S] [--precision fp32|int16]\n"
     "                  | --predictions P.json | --method lsd|fld) [--predictions-out P.json]\n"
     "  --gt J            ground truth, L-CNN's valid.json: [{\"filename\", \"width\", \"height\", \"lines\": [[x1,y1,x2,y2],...]}]\n"
     "  --images DIR      folder holding the images named in the ground truth\n"
@@ -53,6 +53,7 @@ const char* kUsage =
     "  --refine          average end points over the centre's 3x3 neighbours (Params::refineEndpoints)\n"
     "  --aspect          run at the image's aspect ratio (Params::keepAspectRatio)\n"
     "  --size S          run the network at S x S instead of the model's size (Params::inputSize)\n"
+    "  --precision P     fp32 (default) or int16 (Params::precision)\n"
     "  --predictions P   evaluate saved predictions: [{\"filename\", \"lines\": [...], \"scores\": [...]}]\n"
     "  --method lsd|fld  evaluate cv::createLineSegmentDetector (ranked by NFA, LSD_REFINE_ADV) or\n"
     "                    cv::ximgproc::createFastLineDetector (ranked by length)\n"
@@ -113,6 +114,7 @@ int main(int argc, char** argv)
     std::string gtPath, imagesDir, model, predictionsIn, predictionsOut, method, preset = "display";
     double topk = -1, score = -1, length = -1;
     bool clip = false, refine = false, aspect = false;
+    std::string precision = "fp32";
     int size = 0;
     double merge = 0;
     sample::Args args(argc, argv);
@@ -130,6 +132,7 @@ int main(int argc, char** argv)
         else if (a == "--merge") merge = args.number();
         else if (a == "--refine") refine = true;
         else if (a == "--aspect") aspect = true;
+        else if (a == "--precision") precision = args.value();
         else if (a == "--size") size = int(args.number());
         else if (a == "--predictions") predictionsIn = args.value();
         else if (a == "--predictions-out") predictionsOut = args.value();
@@ -145,6 +148,8 @@ int main(int argc, char** argv)
         die("--images is required with --model and --method", 2);
     if (preset != "display" && preset != "eval")
         die("--preset must be display or eval", 2);
+    if (precision != "fp32" && precision != "int16")
+        die("--precision must be fp32 or int16", 2);
     if (!method.empty() && method != "lsd" && method != "fld")
         die("--method must be lsd or fld", 2);
 #ifndef MLSD_WITH_XIMGPROC
@@ -213,6 +218,7 @@ int main(int argc, char** argv)
                 p.refineEndpoints = refine;
                 p.keepAspectRatio = aspect;
                 if (size > 0) p.inputSize = cv::Size(size, size);
+                if (precision == "int16") p.precision = cv::mlsd::LineSegmentDetector::PRECISION_INT16;
                 mlsd = cv::mlsd::createLineSegmentDetector(model, p);
             }
             else if (method == "lsd")

@@ -68,7 +68,7 @@ fi
 # its precompiled headers off under ccache, and they save more on a fresh build than ccache does;
 # the build folder is kept instead, so a rerun recompiles only what changed (the module).
 # Configured every time: the module's sources are globbed, and the repository may have moved.
-# CPU_DISPATCH is OpenCV's default plus AVX512_ICL, the build the module's INT8 kernel needs (VNNI).
+# CPU_DISPATCH is OpenCV's default plus AVX512_ICL, the build the module's INT16 kernel needs (VNNI).
 cmake -S "$src" -B "$obj" -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$prefix" \
   -DOPENCV_EXTRA_MODULES_PATH="$repo/modules" -DBUILD_LIST=core,imgproc,imgcodecs,dnn,ts,python3,mlsd \
   -DBUILD_PROTOBUF=OFF -DPROTOBUF_UPDATE_FILES=ON -DCPU_DISPATCH="SSE4_1;SSE4_2;AVX;FP16;AVX2;AVX512_SKX;AVX512_ICL" \

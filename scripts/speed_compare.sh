@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Side-by-side speed: our detect() against ONNX Runtime running the unmodified official ONNX at
-# the same thread count, with classical LSD and FLD on the same image, in one run.
+# the same thread count, with classical LSD and FLD on the same image, in one run; a row per model
+# and precision (Params::precision: fp32, and int16 where the CPU has AVX-512 VNNI), ORT in FP32.
 #   scripts/speed_compare.sh [THREADS] [RUNS] [IMAGE]      (after scripts/setup.sh)
+#   scripts/speed_compare.sh 2 15; scripts/speed_compare.sh 1 9   (doc/performance.md's two tables)
 #   scripts/speed_compare.sh --versions [THREADS] [RUNS] [IMAGE]
 # --versions: per OpenCV version (build/ against the system OpenCV, build-4.10/ from
 # scripts/opencv_build.sh 4.10, or the build folders in $VERSION_BUILDS), the network with our
@@ -65,6 +67,11 @@ fi
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 MLSD_MODELS_DIR=$models "$build/tools/mlsd_speed" --threads "$threads" --runs "$runs" --image "$image" \
   --dump-dir "$tmp" >"$tmp/ours.txt"
+# The reduced precision (Params::precision), where this CPU has it: the same records again.
+if ! MLSD_MODELS_DIR=$models "$build/tools/mlsd_speed" --threads "$threads" --runs "$runs" --image "$image" \
+  --precision int16 --extras 0 >>"$tmp/ours.txt" 2>"$tmp/int16.err"; then
+  echo "speed_compare: no int16 rows: $(cat "$tmp/int16.err")" >&2
+fi
 for key in 320x320_tiny 320x320_large 512x512_tiny 512x512_large; do
   s=${key%%x*}
   NODE_PATH=$ort_dir/node_modules node scripts/ort_bench.js "$models/mlsd_$key.onnx" "$tmp/input_$s.bin" "$threads" "$runs" |
@@ -74,20 +81,22 @@ awk -v threads="$threads" -v runs="$runs" -v image="$image" '
   FNR == NR { ort[$1] = $3; next }
   $1 == "peak_gflops" { peak = $3 }
   $1 == "kernel" { kernel = $2 }
-  $1 == "model" { n++; key[n] = $2; det[n] = $3; pre[n] = $4; net[n] = $5; dec[n] = $6; gf[n] = $7; seg[n] = $8; stock[n] = $9 }
-  $1 == "layer" { layers[$2] = layers[$2] sprintf("%s %.1f ms; ", $4, $3) }
+  $1 == "precision" { precision = $2 }
+  $1 == "model" { n++; key[n] = $2; prec[n] = precision; det[n] = $3; pre[n] = $4; net[n] = $5; dec[n] = $6; gf[n] = $7; seg[n] = $8; stock[n] = $9 }
+  $1 == "layer" && precision == "fp32" { layers[$2] = layers[$2] sprintf("%s %.1f ms; ", $4, $3) }
   $1 == "lsd" { lsd = $2 } $1 == "fld" { fld = $2 }
   $1 == "aspect" { na++; ak[na] = $2; ain[na] = $3; asq[na] = $4; aar[na] = $5; an1[na] = $6; an2[na] = $7; af[na] = $8 }
   END {
     printf "Image %s, %d threads, median of %d runs; FMA peak measured %.0f GFLOP/s; fast convolution kernel: %s.\n\n", image, threads, runs, peak, kernel
-    print "| model | GFLOP | ours detect() ms | pre / net / decode ms | stock cv::dnn net ms | ONNX Runtime ms | ours/ORT (detect) | ours/ORT (network) | ours GFLOP/s (% peak) | ORT GFLOP/s (% peak) |"
-    print "|---|---|---|---|---|---|---|---|---|---|"
+    print "ONNX Runtime runs FP32 in every row; ours/ORT below 1 is ahead. GFLOP/s counts the FP32 operations the network stands for.\n"
+    print "| model | precision | GFLOP | ours detect() ms | pre / net / decode ms | stock cv::dnn net ms | ONNX Runtime ms | ours/ORT (detect) | ours/ORT (network) | ours GFLOP/s (% peak) | ORT GFLOP/s (% peak) |"
+    print "|---|---|---|---|---|---|---|---|---|---|---|"
     for (i = 1; i <= n; i++) {
       k = key[i]; o = ort[k]
-      printf "| %s | %.1f | %.1f | %.1f / %.1f / %.2f | %.1f | %.1f | %.2f | %.2f | %.0f (%.0f%%) | %.0f (%.0f%%) |\n", k, gf[i], det[i], pre[i], net[i], dec[i], stock[i], o, det[i] / o, net[i] / o, gf[i] / net[i] * 1000, 100 * gf[i] / net[i] * 1000 / peak, gf[i] / o * 1000, 100 * gf[i] / o * 1000 / peak
+      printf "| %s | %s | %.1f | %.1f | %.1f / %.1f / %.2f | %.1f | %.1f | %.2f | %.2f | %.0f (%.0f%%) | %.0f (%.0f%%) |\n", k, prec[i], gf[i], det[i], pre[i], net[i], dec[i], stock[i], o, det[i] / o, net[i] / o, gf[i] / net[i] * 1000, 100 * gf[i] / net[i] * 1000 / peak, gf[i] / o * 1000, 100 * gf[i] / o * 1000 / peak
     }
-    printf "\nClassical, same image: LSD %.1f ms, FLD %.1f ms.\n\nCostliest layers (ours):\n", lsd, fld
-    for (i = 1; i <= n; i++) printf "- %s: %s\n", key[i], layers[key[i]]
+    printf "\nClassical, same image: LSD %.1f ms, FLD %.1f ms.\n\nCostliest layers (ours, fp32):\n", lsd, fld
+    for (i = 1; i <= n; i++) if (prec[i] == "fp32") printf "- %s: %s\n", key[i], layers[key[i]]
     print "\nAspect-ratio input (Params::keepAspectRatio) against the square input, same image:\n"
     print "| model | input | square ms | aspect ms | speed-up | square segments | aspect segments | square segments found again (4 px) |"
     print "|---|---|---|---|---|---|---|---|"

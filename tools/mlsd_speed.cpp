@@ -3,6 +3,9 @@
 // the costliest layers (cv::dnn::Net::getPerfProfile), and writes the official NHWC input blob
 // for ONNX Runtime; it also times classical LSD and FLD and measures the machine's FMA peak.
 //   mlsd_speed --threads T --runs N --image IMG --dump-dir DIR [--profile K] [--per-layer 1]
+//              [--precision fp32|int16] [--extras 0]
+// --precision: Params::precision of detect() and of the timed network; --extras 0 leaves out the
+// aspect-ratio, LSD and FLD records.
 // --per-layer 1 adds a record per fast convolution layer: its shape, its time and the stock
 // net's time for the same work (scripts/speed_compare.sh --versions).
 // Output: whitespace-separated records, one per line (see scripts/speed_compare.sh).
@@ -182,7 +185,8 @@ void printLayerComparison(const char* key, cv::dnn::Net& net, cv::dnn::Net& stoc
 int main(int argc, char** argv)
 {
     int threads = 2, runs = 15, profile = 5;
-    bool perLayer = false;
+    bool perLayer = false, extras = true;
+    int precision = cv::mlsd::LineSegmentDetector::PRECISION_FP32;
     std::string imagePath = "/usr/share/doc/opencv-doc/examples/data/building.jpg", dumpDir;
     for (int i = 1; i + 1 < argc; i += 2)
     {
@@ -193,6 +197,9 @@ int main(int argc, char** argv)
         else if (a == "--dump-dir") dumpDir = v;
         else if (a == "--profile") profile = std::atoi(v.c_str());
         else if (a == "--per-layer") perLayer = v == "1";
+        else if (a == "--precision" && (v == "fp32" || v == "int16"))
+            precision = v == "int16" ? cv::mlsd::LineSegmentDetector::PRECISION_INT16 : cv::mlsd::LineSegmentDetector::PRECISION_FP32;
+        else if (a == "--extras") extras = v == "1";
         else { std::fprintf(stderr, "mlsd_speed: unknown argument %s\n", a.c_str()); return 2; }
     }
     if (threads < 1 || runs < 1) { std::fprintf(stderr, "mlsd_speed: --threads and --runs must be >= 1\n"); return 2; }
@@ -208,19 +215,23 @@ int main(int argc, char** argv)
     {
         std::printf("opencv %s\n", CV_VERSION);
         std::printf("peak_gflops %d %.1f\n", threads, fmaPeakGflops(threads));
-        const std::string kernel = cv::mlsd::detail::fastConvolutionKernelFor(cv::mlsd::LineSegmentDetector::Params());
+        cv::mlsd::LineSegmentDetector::Params params;
+        params.precision = precision;
+        const std::string kernel = cv::mlsd::detail::fastConvolutionKernelFor(params);
+        cv::mlsd::detail::checkPrecision(params, kernel);
         std::printf("kernel %s\n", kernel.empty() ? "none" : kernel.c_str());
+        std::printf("precision %s\n", precision == cv::mlsd::LineSegmentDetector::PRECISION_INT16 ? "int16" : "fp32");
         for (const char* key : {"320x320_tiny", "320x320_large", "512x512_tiny", "512x512_large"})
         {
             const std::string path = models + "/mlsd_" + key + ".onnx";
-            cv::Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(path);
+            cv::Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(path, params);
             std::vector<cv::Vec4f> lines;
             const double detectMs = medianMs(runs, [&] { lsd->detect(img, lines); });
 
             cv::mlsd::detail::ModelInfo info;
             // The network as detect() runs it (fast convolution layers where the CPU allows),
             // and with cv::dnn's own layers only, timed alternately.
-            cv::dnn::Net net = cv::mlsd::detail::loadModel(path, info, kernel);
+            cv::dnn::Net net = cv::mlsd::detail::loadModel(path, info, kernel, precision);
             cv::dnn::Net stock = cv::mlsd::detail::loadModel(path, info);
             cv::Mat blob, maps;
             const double preMs = medianMs(runs, [&] { cv::mlsd::detail::makeInputBlob(img, info.inputSize, info.inputChannels, blob); });
@@ -275,6 +286,8 @@ int main(int argc, char** argv)
         // the share of square-input segments found again within 4 px at both ends.
         for (const char* key : {"320x320_tiny", "320x320_large", "512x512_tiny", "512x512_large"})
         {
+            if (!extras)
+                break;
             const std::string path = models + "/mlsd_" + key + ".onnx";
             cv::mlsd::LineSegmentDetector::Params p;
             cv::Ptr<cv::mlsd::LineSegmentDetector> sq = cv::mlsd::createLineSegmentDetector(path, p);
@@ -294,6 +307,8 @@ int main(int argc, char** argv)
             const cv::Size in = cv::mlsd::detail::networkInputSize(sq->getInputSize(), p, img.size());
             std::printf("aspect %s %dx%d %.3f %.3f %zu %zu %d\n", key, in.width, in.height, msSq, msAr, a.size(), b.size(), found);
         }
+        if (!extras)
+            return 0;
         cv::Ptr<cv::LineSegmentDetector> classical = cv::createLineSegmentDetector();
         std::vector<cv::Vec4f> l;
         std::printf("lsd %.3f\n", medianMs(runs, [&] { classical->detect(g, l); }));

@@ -3,7 +3,8 @@ set(the_description "M-LSD: deep line segment detection through cv::dnn")
 # The fast convolution's vector kernels (src/layers/fast_convolution.simd.hpp) are built for the
 # baseline and once per dispatched instruction set, and picked at run time
 # (src/layers/fast_convolution_kernels.cpp): ocv_add_dispatched_file inside an OpenCV tree,
-# cmake/mlsd_dispatch.cmake standalone.
+# cmake/mlsd_dispatch.cmake standalone. The INT16 kernel (fast_convolution_int16.simd.hpp) needs
+# VNNI: its one build is AVX512_ICL (inside an OpenCV tree, where OpenCV's CPU_DISPATCH has it).
 set(mlsd_dispatch_modes SSE4_1 AVX2 AVX512_SKX)
 
 if(COMMAND ocv_define_module)
@@ -18,6 +19,7 @@ if(COMMAND ocv_define_module)
     ocv_module_disable(mlsd)
   endif()
   ocv_add_dispatched_file(layers/fast_convolution ${mlsd_dispatch_modes})
+  ocv_add_dispatched_file(layers/fast_convolution_int16 AVX512_ICL)
   ocv_add_module(mlsd opencv_core opencv_imgproc opencv_dnn OPTIONAL opencv_imgcodecs WRAP python)
   ocv_glob_module_sources()
   ocv_module_include_directories()
@@ -44,6 +46,8 @@ add_library(mlsd::mlsd ALIAS mlsd)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/mlsd_dispatch.cmake)
 mlsd_add_dispatched_file(mlsd layers/fast_convolution
   DISPATCHER src/layers/fast_convolution_kernels.cpp MODES ${mlsd_dispatch_modes})
+mlsd_add_dispatched_file(mlsd layers/fast_convolution_int16
+  DISPATCHER src/layers/fast_convolution_kernels.cpp MODES AVX512_ICL)
 target_include_directories(mlsd
   PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -11,7 +11,8 @@ namespace mlsd {
 LineSegmentDetector::Params::Params()
     : scoreThreshold(0.10f), lengthThreshold(40.f), topK(200), clipToImage(true),
       mergeDistance(0.f), refineEndpoints(false), inputSize(), keepAspectRatio(false),
-      backend(dnn::DNN_BACKEND_OPENCV), target(dnn::DNN_TARGET_CPU), fastConvolution(true), fastConvolutionKernel("auto")
+      backend(dnn::DNN_BACKEND_OPENCV), target(dnn::DNN_TARGET_CPU), fastConvolution(true), fastConvolutionKernel("auto"),
+      precision(PRECISION_FP32)
 {
 }
 
@@ -52,6 +53,7 @@ void LineSegmentDetector::Params::read(const FileNode& fn)
     if (!fn["target"].empty()) fn["target"] >> target;
     if (!fn["fastConvolution"].empty()) { int v = 0; fn["fastConvolution"] >> v; fastConvolution = v != 0; }
     if (!fn["fastConvolutionKernel"].empty()) fn["fastConvolutionKernel"] >> fastConvolutionKernel;
+    if (!fn["precision"].empty()) fn["precision"] >> precision;
 }
 
 void LineSegmentDetector::Params::write(FileStorage& fs) const
@@ -68,6 +70,7 @@ void LineSegmentDetector::Params::write(FileStorage& fs) const
     fs << "target" << target;
     fs << "fastConvolution" << int(fastConvolution);
     fs << "fastConvolutionKernel" << fastConvolutionKernel;
+    fs << "precision" << precision;
 }
 
 namespace {
@@ -171,10 +174,12 @@ private:
     {
         // Throws for a kernel this CPU lacks, before anything changes.
         const std::string kernel = detail::fastConvolutionKernelFor(p);
-        if (!configured || kernel != routed)
+        detail::checkPrecision(p, kernel);
+        if (!configured || kernel != routed || p.precision != routedPrecision)
         {
-            net = detail::loadModelFromBuffer(modelBytes, modelWhat, info, kernel);
+            net = detail::loadModelFromBuffer(modelBytes, modelWhat, info, kernel, p.precision);
             routed = kernel;
+            routedPrecision = p.precision;
             configured = false;
         }
         if (p.backend != params.backend || !configured)
@@ -209,6 +214,7 @@ private:
     Params params;
     bool configured = false;
     std::string routed;  // the fast convolution kernel the net runs, "" for cv::dnn's layers
+    int routedPrecision = PRECISION_FP32;
     std::vector<uchar> modelBytes;
     std::string modelWhat;
     Mat blob;

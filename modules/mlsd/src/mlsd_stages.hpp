@@ -41,11 +41,13 @@ struct ModelInfo
 //! @p fastConvolutionKernel name (fastConvolutionKernels(), or "auto"), the dense stride-1 3x3
 //! and 1x1 convolutions go to the module's fast convolution layer
 //! (layers/fast_convolution_layer.cpp) running that kernel; empty: cv::dnn's own layers.
-CV_EXPORTS dnn::Net loadModel(const std::string& path, ModelInfo& info, const std::string& fastConvolutionKernel = std::string());
+//! @p precision (LineSegmentDetector::Precision) goes to the routed 3x3 layers.
+CV_EXPORTS dnn::Net loadModel(const std::string& path, ModelInfo& info, const std::string& fastConvolutionKernel = std::string(),
+                              int precision = 0);
 
 //! Same, from bytes already in memory; @p what names them in error messages.
 CV_EXPORTS dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string& what, ModelInfo& info,
-                                        const std::string& fastConvolutionKernel = std::string());
+                                        const std::string& fastConvolutionKernel = std::string(), int precision = 0);
 
 //! The bytes of a model file, with the loader's checks (exists, not empty, plausible size).
 CV_EXPORTS std::vector<uchar> readModelFile(const std::string& path);
@@ -64,6 +66,13 @@ CV_EXPORTS std::string resolveFastConvolutionKernel(const std::string& kernel);
 //! target, no vector kernel here). Throws cv::Exception (StsNotImplemented) for a kernel this
 //! build or CPU does not have.
 CV_EXPORTS std::string fastConvolutionKernelFor(const LineSegmentDetector::Params& p);
+
+//! Throws (StsOutOfRange for an unknown value, StsNotImplemented where it cannot run) unless
+//! @p p.precision can run with @p kernel, the one fastConvolutionKernelFor(p) resolved.
+CV_EXPORTS void checkPrecision(const LineSegmentDetector::Params& p, const std::string& kernel);
+
+//! Whether this build and CPU run PRECISION_INT16 (AVX-512 VNNI).
+CV_EXPORTS bool int16Available();
 
 //! decoding.cpp: channels of the 16 output maps that inference reads (the TP maps, official order).
 enum MapChannel { kTpCentre = 7, kTpStartDx = 8, kTpStartDy = 9, kTpEndDx = 10, kTpEndDy = 11 };

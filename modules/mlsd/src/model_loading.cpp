@@ -41,7 +41,7 @@ std::vector<uchar> readModelFile(const std::string& path)
 }
 
 dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string& what, ModelInfo& info,
-                             const std::string& fastConvolutionKernel)
+                             const std::string& fastConvolutionKernel, int precision)
 {
     CV_TRACE_FUNCTION();
     if (bytes.empty())
@@ -59,7 +59,7 @@ dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string&
     info = normalizeGraph(model, what);
     padIntoConvolution(*model.mutable_graph(), what);
     if (!fastConvolutionKernel.empty())
-        routeFastConvolutions(model, fastConvolutionKernel);
+        routeFastConvolutions(model, fastConvolutionKernel, precision);
 
     std::string normalised;
     if (!model.SerializeToString(&normalised))
@@ -107,12 +107,12 @@ dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string&
     return net;
 }
 
-dnn::Net loadModel(const std::string& path, ModelInfo& info, const std::string& fastConvolutionKernel)
+dnn::Net loadModel(const std::string& path, ModelInfo& info, const std::string& fastConvolutionKernel, int precision)
 {
     CV_TRACE_FUNCTION();
     if (path.empty())
         CV_Error(Error::StsBadArg, "mlsd: the model path is empty");
-    return loadModelFromBuffer(readModelFile(path), "model '" + path + "'", info, fastConvolutionKernel);
+    return loadModelFromBuffer(readModelFile(path), "model '" + path + "'", info, fastConvolutionKernel, precision);
 }
 
 }}} // namespace cv::mlsd::detail

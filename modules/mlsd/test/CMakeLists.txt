@@ -35,6 +35,12 @@ if(TARGET mlsd_eval)
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eval_check.sh $<TARGET_FILE:mlsd_eval>
                      ${MLSD_MODELS_DIR} ${MLSD_TEST_DATA_PATH} ${args})
   endforeach()
+  # Params::precision = PRECISION_INT16: sAP10 within 0.5 of FP32 on the same set, both printed.
+  foreach(key 320x320_tiny 320x320_large 512x512_tiny 512x512_large)
+    add_test(NAME Mlsd_Eval.int16_sap_within_half_a_point_of_fp32_${key}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/precision_check.sh $<TARGET_FILE:mlsd_eval>
+                     ${MLSD_MODELS_DIR} ${MLSD_TEST_DATA_PATH} ${key})
+  endforeach()
 endif()
 
 # Smoke tests of the samples (issue: samples and documentation).

@@ -79,6 +79,8 @@ std::vector<std::string> kernels() { return cv::mlsd::detail::fastConvolutionKer
 
 class Mlsd_FastConvolution : public testing::TestWithParam<ConvCase> {};
 
+std::string convCaseName(const testing::TestParamInfo<ConvCase>& info);
+
 TEST_P(Mlsd_FastConvolution, every_kernel_matches_the_scalar_one_and_cv_dnn)
 {
     const ConvCase c = GetParam();
@@ -119,6 +121,96 @@ TEST_P(Mlsd_FastConvolution, every_kernel_matches_the_scalar_one_and_cv_dnn)
             EXPECT_LE(cv::norm(scalar, got, NORM_INF), tolerance) << c << ": " << kernel << " against the scalar kernel, max |ref| " << maxRef;
         }
     }
+}
+
+// The float data of initializer @p name of @p m.
+std::vector<float> initializer(const onnx::ModelProto& m, const std::string& name)
+{
+    for (const onnx::TensorProto& t : m.graph().initializer())
+        if (t.name() == name)
+            return std::vector<float>(t.float_data().begin(), t.float_data().end());
+    return std::vector<float>();
+}
+
+// PRECISION_INT16 (3x3 layers; the 1x1 ones stay FP32): the layer against the same quantisation
+// worked out here in 64-bit integers (the scales chosen as fast_convolution_layer.cpp documents
+// them), to float rounding; and against cv::dnn's FP32 convolution within what 14-bit data allow.
+TEST_P(Mlsd_FastConvolution, int16_matches_its_quantisation_and_cv_dnn)
+{
+    const ConvCase c = GetParam();
+    if (c.k != 3)
+        return;
+    if (!cv::mlsd::detail::int16Available())
+    {
+        std::printf("[ skipped ] PRECISION_INT16: this build or CPU has no AVX-512 VNNI\n");
+        return;
+    }
+    Mat input(std::vector<int>{1, c.cin, c.h, c.w}, CV_32F);
+    const float range = c.activation == "Clip6" ? 30.f : 3.f;
+    randu(input, -range, range);
+    const onnx::ModelProto stock = convModel(c);
+    const Mat ref = forward(stock, input);
+    onnx::ModelProto routed = stock;
+    ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(routed, "auto", cv::mlsd::LineSegmentDetector::PRECISION_INT16), 1);
+    const Mat got = forward(routed, input);
+    ASSERT_EQ(got.size, ref.size);
+
+    const double maxRef = cv::norm(ref, NORM_INF);
+    const double err = cv::norm(ref, got, NORM_INF);
+    EXPECT_LE(err, 2e-3 * std::max(1.0, maxRef)) << c << ": against cv::dnn's FP32 convolution";
+    std::printf("[ int16 ] %-28s max |int16 - fp32| %.2e of max |fp32| %.2f\n", convCaseName(testing::TestParamInfo<ConvCase>(c, 0)).c_str(),
+                err, maxRef);
+    if (c.h * c.w > 64 * 64)
+        return;  // the emulation below is plain loops: the small cases cover every path
+
+    // The same arithmetic: inputs to +-8191 by their largest magnitude, weights by the larger of
+    // max|w| / 32767 and sum|w| / (INT_MAX / 8191 - n) per output channel, exact integer sums.
+    const int limit = 8191, n = c.cin * 9, H = c.h, W = c.w, d = c.dilation;
+    const std::vector<float> w = initializer(stock, "w"), b = initializer(stock, "b");
+    double lo = 0, hi = 0;
+    minMaxIdx(input.reshape(1, 1), &lo, &hi);
+    const float sx = float(std::max(-lo, hi) / limit), inv = 1.f / sx;
+    std::vector<int> xq(input.total());
+    for (size_t i = 0; i < xq.size(); i++)
+        xq[i] = std::max(-limit, std::min(limit, int(std::lrint(input.ptr<float>()[i] * inv))));
+    Mat expected(got.dims, got.size.p, CV_32F);
+    for (int o = 0; o < c.cout; o++)
+    {
+        double top = 0, l1 = 0;
+        for (int i = 0; i < n; i++)
+        {
+            top = std::max(top, double(std::abs(w[size_t(o) * n + i])));
+            l1 += std::abs(w[size_t(o) * n + i]);
+        }
+        const double s = std::max(top / 32767, l1 / (double(INT_MAX / limit) - n));
+        std::vector<int> wq(n);
+        for (int i = 0; i < n; i++)
+            wq[i] = int(std::lrint(w[size_t(o) * n + i] / s));
+        const float scale = sx * float(s);
+        for (int y = 0; y < H; y++)
+            for (int x = 0; x < W; x++)
+            {
+                int64_t acc = 0;
+                for (int ci = 0; ci < c.cin; ci++)
+                    for (int ky = 0; ky < 3; ky++)
+                        for (int kx = 0; kx < 3; kx++)
+                        {
+                            const int yy = y + (ky - 1) * d, xx = x + (kx - 1) * d;
+                            if (yy >= 0 && yy < H && xx >= 0 && xx < W)
+                                acc += int64_t(wq[ci * 9 + ky * 3 + kx]) * xq[(size_t(ci) * H + yy) * W + xx];
+                        }
+                ASSERT_LT(std::abs(acc), int64_t(INT_MAX)) << "the scales let a sum overflow 32 bits";
+                float v = float(acc) * scale + b[o];
+                if (!c.activation.empty())
+                    v = std::max(v, 0.f);
+                if (c.activation == "Clip6")
+                    v = std::min(v, 6.f);
+                if (c.residual)
+                    v += input.ptr<float>()[(size_t(o) * H + y) * W + x];
+                expected.ptr<float>()[(size_t(o) * H + y) * W + x] = v;
+            }
+    }
+    EXPECT_LE(cv::norm(expected, got, NORM_INF), 1e-5 * std::max(1.0, maxRef)) << c << ": against its own quantisation";
 }
 
 // "in64_out64_40x40_k3d1_Relu": what a case is, in its test name (scripts/cross_arm64.sh leaves

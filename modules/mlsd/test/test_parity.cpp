@@ -5,7 +5,9 @@
 // shared images, against the segments the official pre-processing + ONNX Runtime + decode gave
 // (reference/mlsd_official_reference.json, produced as its README says). Each model runs with
 // every fast convolution kernel this build and CPU have (the scalar reference included) and with
-// cv::dnn's own layers ("stock").
+// cv::dnn's own layers ("stock"). "int16" is the best kernel with Params::precision =
+// PRECISION_INT16 (where the CPU has VNNI): lossy, so held to the reduced mode's own bar, 97% of
+// the segments matched within 1 px each way over all images, and its rates printed.
 
 #include "test_precomp.hpp"
 #include "../src/mlsd_stages.hpp"
@@ -58,8 +60,12 @@ std::vector<ParityCase> parityCases()
     std::vector<std::string> kernels = cv::mlsd::detail::fastConvolutionKernels();
     kernels.push_back("stock");
     for (const std::string& key : modelKeys())
+    {
         for (const std::string& kernel : kernels)
             cases.push_back(ParityCase(key, kernel));
+        if (cv::mlsd::detail::int16Available())
+            cases.push_back(ParityCase(key, "int16"));
+    }
     return cases;
 }
 
@@ -82,12 +88,15 @@ TEST_P(Mlsd_Parity, matches_official_pipeline_on_shared_images)
     p.scoreThreshold = float(decodeNode["score_thr"]);
     p.lengthThreshold = 2.f * float(decodeNode["dist_thr"]);  // map px -> input px
     p.fastConvolution = kernel != "stock";
-    if (p.fastConvolution)
+    const bool int16 = kernel == "int16";
+    if (int16)
+        p.precision = cv::mlsd::LineSegmentDetector::PRECISION_INT16;
+    else if (p.fastConvolution)
         p.fastConvolutionKernel = kernel;
     Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(findModel("mlsd_" + key + ".onnx"), p);
 
     FileNode images = fs["images"];
-    int total = 0, totalMissing = 0;
+    int total = 0, totalMissing = 0, totalOurs = 0, totalExtra = 0;
     for (FileNodeIterator it = images.begin(); it != images.end(); ++it)
     {
         const std::string name = (*it).name();
@@ -104,14 +113,26 @@ TEST_P(Mlsd_Parity, matches_official_pipeline_on_shared_images)
         std::printf("[ parity ] %-14s %-10s %-17s reference %4zu  ours %4zu  reference unmatched %d (%.1f%%)  ours unmatched %d (%.1f%%)\n",
                     key.c_str(), kernel.c_str(), name.c_str(), ref.size(), ours.size(), missing, 100.0 * missing / std::max<size_t>(1, ref.size()),
                     extra, 100.0 * extra / std::max<size_t>(1, ours.size()));
-        EXPECT_LE(missing, allowedMissing) << key << " " << name << ": reference segments without a match within 1 px";
-        EXPECT_LE(extra, allowedExtra) << key << " " << name << ": segments of ours without a reference match within 1 px";
+        if (!int16)
+        {
+            EXPECT_LE(missing, allowedMissing) << key << " " << name << ": reference segments without a match within 1 px";
+            EXPECT_LE(extra, allowedExtra) << key << " " << name << ": segments of ours without a reference match within 1 px";
+        }
         EXPECT_FALSE(ref.empty());
         total += int(ref.size());
         totalMissing += missing;
+        totalOurs += int(ours.size());
+        totalExtra += extra;
     }
-    std::printf("[ parity ] %-14s %-10s all images: %d reference segments, %d unmatched\n", key.c_str(), kernel.c_str(), total,
-                totalMissing);
+    const double matchedRef = 100.0 * (total - totalMissing) / std::max(1, total);
+    const double matchedOurs = 100.0 * (totalOurs - totalExtra) / std::max(1, totalOurs);
+    std::printf("[ parity ] %-14s %-10s all images: %d reference segments, %d unmatched; within 1 px: reference %.1f%%, ours %.1f%%\n",
+                key.c_str(), kernel.c_str(), total, totalMissing, matchedRef, matchedOurs);
+    if (int16)
+    {
+        EXPECT_GE(matchedRef, 97.0) << key << " int16: reference segments with a match of ours within 1 px";
+        EXPECT_GE(matchedOurs, 97.0) << key << " int16: segments of ours with a reference match within 1 px";
+    }
 }
 
 INSTANTIATE_TEST_CASE_P(ReleasedModels, Mlsd_Parity, ValuesIn(parityCases()), caseName);

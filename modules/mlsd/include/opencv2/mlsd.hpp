@@ -64,6 +64,20 @@ detector.
 class CV_EXPORTS_W LineSegmentDetector : public cv::LineSegmentDetector
 {
 public:
+    /** Arithmetic of the fast convolution layers (Params::precision). */
+    enum Precision
+    {
+        PRECISION_FP32 = 0, //!< single precision throughout (default)
+        /** The 3x3 convolutions on 16-bit integers through AVX-512 VNNI (vpdpwssd, twice FP32's
+            multiply-adds per instruction): each input quantised to +-8191 with one scale per
+            tensor, taken from its largest magnitude at every forward pass; weights to 16 bits
+            with one scale per output channel, bounded so that the 32-bit sums cannot overflow;
+            FP32 outputs. The 1x1 convolutions and every other layer stay FP32. Lossy and opt-in:
+            doc/performance.md ("Reduced precision") has its speed, its line parity and sAP against
+            FP32, and why not 8-bit data or BF16. */
+        PRECISION_INT16 = 1
+    };
+
     /** @brief Detection settings. The defaults are the official M-LSD pipeline's display settings. */
     struct CV_EXPORTS_W_SIMPLE Params
     {
@@ -147,6 +161,13 @@ public:
             (StsNotImplemented) listing those it has. Changing it in setParams() re-imports the
             model. */
         CV_PROP_RW String fastConvolutionKernel;
+
+        /** #PRECISION_FP32 (default) or #PRECISION_INT16 (with #fastConvolution). INT16 needs a
+            CPU and build with AVX-512 VNNI (OpenCV's AVX512_ICL dispatch mode: Intel Ice Lake and
+            later server cores, AMD Zen 4 and later); elsewhere, with #fastConvolution off, or with
+            a backend or target other than OpenCV's CPU, it is refused with a cv::Exception
+            (StsNotImplemented). Changing it in setParams() re-imports the model. */
+        CV_PROP_RW int precision;
         //! @}
 
         /** @brief The evaluation preset: top-K 1000, score > 0, no length threshold, no clipping.
@@ -198,16 +219,16 @@ public:
     */
     CV_WRAP virtual void detectWithScores(InputArray image, OutputArray lines, OutputArray scores) = 0;
 
-    /** @brief The box mode: quadrilaterals (documents, screens, boards) built from the segments, as
+    /** @brief The box mode: pairrilaterals (documents, screens, boards) built from the segments, as
     the official pipeline's `pred_squares` (see cv::mlsd::SquareParams for what it computes).
 
     Runs the network as detect() does (this detector's input size and engine settings), then
     cv::mlsd::decodeSquares() with @p params; this detector's own thresholds do not apply.
     @param image as in detect().
-    @param squares the quadrilaterals, best first, each 4 corners `CV_32SC2` (integers, image
+    @param squares the pairrilaterals, best first, each 4 corners `CV_32SC2` (integers, image
            pixels) in the order top-left, top-right, bottom-right, bottom-left:
            `std::vector<std::vector<Point>>` for example. Empty when none is found.
-    @param scores `1xN CV_32F` score of each quadrilateral (higher is better; may be negative).
+    @param scores `1xN CV_32F` score of each pairrilateral (higher is better; may be negative).
     @param lines `1xM CV_32FC4`, the merged lines the corners were found on, image pixels.
     @param corners `1xK CV_32SC2`, every corner candidate, image pixels.
     @param params the box mode's thresholds and weights (default: the official ones).

@@ -31,7 +31,7 @@ CV_EXPORTS int padIntoConvolution(onnx::GraphProto& graph, const std::string& wh
 //! layer with the kernel @p kernel ("auto": the best vector kernel here; or a name from
 //! fastConvolutionKernels()); returns how many. "auto" does nothing (0) where no vector kernel
 //! runs; a kernel this build or CPU does not have throws cv::Exception (StsNotImplemented).
-CV_EXPORTS int routeFastConvolutions(onnx::ModelProto& model, const std::string& kernel = "auto");
+CV_EXPORTS int routeFastConvolutions(onnx::ModelProto& model, const std::string& kernel = "auto", int precision = 0);
 
 }}} // namespace cv::mlsd::detail
 

@@ -90,7 +90,7 @@ int padIntoConvolution(onnx::GraphProto& g, const std::string& what)
     return merged;
 }
 
-int routeFastConvolutions(onnx::ModelProto& model, const std::string& kernel)
+int routeFastConvolutions(onnx::ModelProto& model, const std::string& kernel, int precision)
 {
     CV_TRACE_FUNCTION();
     const std::string name = resolveFastConvolutionKernel(kernel);  // throws for a kernel not here
@@ -155,6 +155,8 @@ int routeFastConvolutions(onnx::ModelProto& model, const std::string& kernel)
         *n.add_attribute() = intAttr("mlsd_dilation", d);
         *n.add_attribute() = intAttr("mlsd_activation", act);
         *n.add_attribute() = stringAttr("mlsd_kernel", name);
+        if (k3 && precision != LineSegmentDetector::PRECISION_FP32)
+            *n.add_attribute() = intAttr("mlsd_precision", precision);
         routed++;
     }
     deleteNodes(g, dropped);

@@ -12,6 +12,7 @@
 #define OPENCV_MLSD_FAST_CONVOLUTION_HPP
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -22,7 +23,8 @@ namespace detail {
 //! The op type of the nodes the layer runs. Attributes: mlsd_dilation (of a 3x3; 1 for a 1x1),
 //! mlsd_activation (fast_convolution::Activation, applied before the residual), mlsd_residual
 //! (1: the node's last input is added to the output), mlsd_kernel (the kernel's name, as
-//! fastConvolutionKernels() lists it).
+//! fastConvolutionKernels() lists it), mlsd_precision (LineSegmentDetector::Precision; 3x3 layers
+//! run INT16 with PRECISION_INT16, 1x1 layers stay FP32).
 const char* const kFastConvolutionOp = "MlsdFastConvolution";
 
 //! Registers the layer with cv::dnn's LayerFactory under kFastConvolutionOp (once, thread-safe).
@@ -86,6 +88,49 @@ struct Kernel
     void (*winogradInput)(const WinogradChunk& w);   //!< F(4x4, 3x3) transforms
     void (*winogradOutput)(const WinogradChunk& w);
 };
+
+// INT16 3x3 direct convolution (fast_convolution_int16.simd.hpp): quantised inputs, 2 channels
+// per 32-bit lane, s16 weights, int32 sums turned back into floats per output channel.
+struct Int16Problem
+{
+    const uint32_t* input; //!< pairs (ceil(cin / 2)) padded planes of 2 x s16, planeStride apart
+    size_t planeStride;
+    int pairs;
+    int offsets[9];        //!< as Problem::offsets
+    const int32_t* weights; //!< packed [ceil(cout / MR)][pairs][9][MR], 2 x s16 per word
+    const float* scale;    //!< [ceil(cout / MR) * MR]: input scale x weight scale
+    const float* bias;     //!< [ceil(cout / MR) * MR]
+    int cout;
+    float* output;         //!< as Problem::output
+    size_t outStride;
+    int activation;
+};
+
+// The quantisation of a layer's input into Int16Problem::input's padded planes of pairs.
+struct QuantizeJob
+{
+    const float* input;    //!< cin planes of height x width
+    int cin, height, width, dilation;
+    int wp;                //!< padded row length, width + 2 dilation
+    size_t planeStride;    //!< of the output planes, in pairs
+    float invScale;        //!< 1 / the input's scale
+    int limit;             //!< quantised values are saturated to +-limit
+    uint32_t* output;
+};
+
+struct Int16Kernel
+{
+    const char* name;
+    int mr;
+    int tileSize;
+    void (*run3)(const Int16Problem& p, int tileBegin, int tileEnd);
+    void (*quantize)(const QuantizeJob& j, int pairBegin, int pairEnd);
+    float (*absMax)(const float* x, size_t n);  //!< largest |x[i]|, NaNs left out
+};
+
+//! The INT16 kernel this build has and this CPU runs (run3 null where there is none: the build
+//! lacks AVX512_ICL, or the CPU VNNI); fast_convolution_kernels.cpp.
+Int16Kernel availableInt16Kernel();
 
 //! The plain C++ reference kernel (fast_convolution_scalar.cpp), name "scalar".
 Kernel scalarKernel();

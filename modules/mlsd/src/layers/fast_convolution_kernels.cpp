@@ -6,13 +6,17 @@
 // dispatched builds (SSE4_1, AVX2, AVX512_SKX where the compiler and OpenCV's dispatch list have
 // them) are declared by the generated fast_convolution.simd_declarations.hpp, as OpenCV's own
 // dispatched kernels are. A dispatched build is offered only on a CPU that has its instruction
-// set (cv::checkHardwareSupport); the scalar reference always is, last.
+// set (cv::checkHardwareSupport); the scalar reference always is, last. The INT16 kernel
+// (fast_convolution_int16.simd.hpp) has one build, AVX512_ICL, the first dispatch mode with VNNI.
 
 #include "../precomp.hpp"
 #include "fast_convolution.hpp"
 
+// The baseline builds first: each declarations header leaves OpenCV's namespace macros undefined.
 #include "fast_convolution.simd.hpp"
+#include "fast_convolution_int16.simd.hpp"
 #include "layers/fast_convolution.simd_declarations.hpp"
+#include "layers/fast_convolution_int16.simd_declarations.hpp"
 
 #include <cctype>
 
@@ -57,7 +61,22 @@ bool sameName(const std::string& a, const char* b)
     return true;
 }
 
+Int16Kernel findInt16Kernel()
+{
+#if CV_TRY_AVX512_ICL && !CV_CPU_FORCE_AVX512_ICL
+    if (checkHardwareSupport(CV_CPU_AVX512_ICL))
+        return opt_AVX512_ICL::int16Kernel();
+#endif
+    return cpu_baseline::int16Kernel();  // a kernel where the baseline has VNNI, else null entries
+}
+
 } // namespace
+
+Int16Kernel availableInt16Kernel()
+{
+    static const Int16Kernel k = findInt16Kernel();
+    return k;
+}
 
 const std::vector<Kernel>& availableKernels()
 {
@@ -107,6 +126,26 @@ std::string fastConvolutionKernelFor(const LineSegmentDetector::Params& p)
         (p.backend != dnn::DNN_BACKEND_OPENCV && p.backend != dnn::DNN_BACKEND_DEFAULT))
         return std::string();
     return resolveFastConvolutionKernel(p.fastConvolutionKernel);
+}
+
+bool int16Available()
+{
+    return fast_convolution::availableInt16Kernel().run3 != nullptr;
+}
+
+void checkPrecision(const LineSegmentDetector::Params& p, const std::string& kernel)
+{
+    if (p.precision == LineSegmentDetector::PRECISION_FP32)
+        return;
+    if (p.precision != LineSegmentDetector::PRECISION_INT16)
+        CV_Error(Error::StsOutOfRange, "mlsd: Params::precision must be PRECISION_FP32 (0) or PRECISION_INT16 (1), got " +
+                                       std::to_string(p.precision));
+    if (kernel.empty())
+        CV_Error(Error::StsNotImplemented, "mlsd: PRECISION_INT16 runs in the fast convolution layers: it needs fastConvolution on, "
+                                           "the OpenCV backend and the CPU target");
+    if (!int16Available())
+        CV_Error(Error::StsNotImplemented, "mlsd: PRECISION_INT16 needs AVX-512 VNNI (OpenCV's AVX512_ICL dispatch mode), which this "
+                                           "build or CPU lacks");
 }
 
 } // namespace detail

@@ -68,8 +68,14 @@ public:
         }
         blocks = blocksN;
 
+        // PRECISION_INT16: the 3x3 layers run the INT16 kernel, direct (the 1x1 ones, memory-bound
+        // in M-LSD, stay FP32: doc/performance.md, "Reduced precision").
+        int16 = taps == 9 && params.get<int>("mlsd_precision", LineSegmentDetector::PRECISION_FP32) == LineSegmentDetector::PRECISION_INT16;
+        if (int16)
+            packInt16(w);
+
         // Winograd F(4x4, 3x3) where it pays (see useWinograd).
-        winograd = taps == 9 && dilation == 1 && cin >= 32 && cout >= 32 && kernel.winogradInput;
+        winograd = !int16 && taps == 9 && dilation == 1 && cin >= 32 && cout >= 32 && kernel.winogradInput;
         if (winograd)
         {
             // U[xi] = (G g G^T) per (o, c), packed per xi as the 1x1 kernel reads weights, with
@@ -117,6 +123,14 @@ public:
             internals.push_back(dnn::MatShape{1, cout * kernel.tileSize});
             return false;
         }
+        if (int16)
+        {
+            // Quads of u8 are 4 bytes a position, as floats: the planes fit a float buffer.
+            const Geometry g = geometry(inputs[0][2], inputs[0][3], int16Kernel.tileSize);
+            internals.assign(1, dnn::MatShape{1, int(size_t(pairs) * g.planeStride)});
+            internals.push_back(dnn::MatShape{1, int(size_t(cout) * g.outStride)});
+            return false;
+        }
         if (useWinograd(inputs[0][2], inputs[0][3]))
         {
             const WinogradGeometry g = winogradGeometry(inputs[0][2], inputs[0][3]);
@@ -124,7 +138,7 @@ public:
             internals.push_back(dnn::MatShape{1, int(size_t(cout) * g.outPlaneStride)});
             return false;
         }
-        const Geometry g = geometry(inputs[0][2], inputs[0][3]);
+        const Geometry g = geometry(inputs[0][2], inputs[0][3], kernel.tileSize);
         internals.assign(1, dnn::MatShape{1, int(size_t(cin) * g.planeStride)});
         internals.push_back(dnn::MatShape{1, int(size_t(cout) * g.outStride)});
         return false;
@@ -142,10 +156,12 @@ public:
         const Mat* skip = residual ? &inputs[1] : nullptr;
         if (taps == 1)
             return forward1x1(src, skip, dst, internals);
+        if (int16)
+            return forwardInt16(src, skip, dst, internals);
         if (useWinograd(src.size[2], src.size[3]))
             return forwardWinograd(src, skip, dst, internals);
         const int H = src.size[2], W = src.size[3], d = dilation;
-        const Geometry g = geometry(H, W);
+        const Geometry g = geometry(H, W, kernel.tileSize);
         float* padded = internals[0].ptr<float>();
         float* flat = internals[1].ptr<float>();
 
@@ -179,25 +195,132 @@ public:
             });
             const int tiles = int(g.outStride / kernel.tileSize);
             runParallel(p, tiles, kernel.run3);
-            // Flattened positions back to H x W planes, dropping the 2d padding columns.
-            float* out = dst.ptr<float>(n);
-            const float* res = skip ? skip->ptr<float>(n) : nullptr;
-            parallel_for_(Range(0, cout), [&](const Range& r) {
-                for (int o = r.start; o < r.end; o++)
-                    for (int y = 0; y < H; y++)
+            copyOut(flat, g.outStride, g.wp, H, W, dst.ptr<float>(n), skip ? skip->ptr<float>(n) : nullptr);
+        }
+    }
+
+    // Flattened positions back to H x W planes, dropping the 2d padding columns, plus the residual.
+    void copyOut(const float* flat, size_t outStride, int wp, int H, int W, float* out, const float* res) const
+    {
+        parallel_for_(Range(0, cout), [&](const Range& r) {
+            for (int o = r.start; o < r.end; o++)
+                for (int y = 0; y < H; y++)
+                {
+                    const float* f = flat + size_t(o) * outStride + size_t(y) * wp;
+                    float* d = out + (size_t(o) * H + y) * W;
+                    if (res)
                     {
-                        const float* f = flat + size_t(o) * g.outStride + size_t(y) * g.wp;
-                        float* d = out + (size_t(o) * H + y) * W;
-                        if (res)
-                        {
-                            const float* s = res + (size_t(o) * H + y) * W;
-                            for (int x = 0; x < W; x++)
-                                d[x] = f[x] + s[x];
-                        }
-                        else
-                            std::copy(f, f + W, d);
+                        const float* s = res + (size_t(o) * H + y) * W;
+                        for (int x = 0; x < W; x++)
+                            d[x] = f[x] + s[x];
                     }
+                    else
+                        std::copy(f, f + W, d);
+                }
+        });
+    }
+
+    // 16-bit data (PRECISION_INT16): inputs are quantised to +-kActivationLimit, weights to at
+    // most +-32767 with one scale per output channel, chosen so that the int32 sums cannot
+    // overflow whatever the input: sum |w_q| * kActivationLimit < 2^31 for every output channel.
+    // 8191 balances the two errors on M-LSD's layers (doc/performance.md, "Reduced precision").
+    static const int kActivationLimit = 8191;
+
+    // Weights for the INT16 kernel: per output channel the scale that meets both bounds, s16 =
+    // round(w / scale), 2 input channels to a word (the first in the low half), packed per block
+    // of mr output channels, per pair and tap.
+    void packInt16(const float* w)
+    {
+        int16Kernel = fast_convolution::availableInt16Kernel();
+        if (!int16Kernel.run3)
+            CV_Error(Error::StsNotImplemented, "mlsd: MlsdFastConvolution '" + name +
+                                               "': PRECISION_INT16 needs AVX-512 VNNI (OpenCV's AVX512_ICL), which this build or CPU lacks");
+        const int mr = int16Kernel.mr, blocksN = (cout + mr - 1) / mr, n = cin * 9;
+        // Rounding adds at most n / 2 to sum |w_q|: keep n below the budget.
+        const double budget = double(INT_MAX / kActivationLimit) - n;
+        pairs = (cin + 1) / 2;
+        packed16.assign(size_t(blocksN) * pairs * 9 * mr, 0);
+        wScale.assign(size_t(blocksN) * mr, 0.f);
+        for (int o = 0; o < cout; o++)
+        {
+            const float* wo = w + size_t(o) * n;
+            double top = 0, l1 = 0;
+            for (int i = 0; i < n; i++)
+            {
+                top = std::max(top, double(std::abs(wo[i])));
+                l1 += std::abs(wo[i]);
+            }
+            const double s = top > 0 ? std::max(top / 32767, l1 / budget) : 1.0;
+            wScale[o] = float(s);
+            for (int c = 0; c < cin; c++)
+                for (int k = 0; k < 9; k++)
+                {
+                    const int q = std::max(-32767, std::min(32767, int(std::lrint(wo[c * 9 + k] / s))));
+                    uint32_t& word = reinterpret_cast<uint32_t&>(packed16[((size_t(o / mr) * pairs + c / 2) * 9 + k) * mr + o % mr]);
+                    word |= uint32_t(uint16_t(int16_t(q))) << (16 * (c % 2));
+                }
+        }
+        scaleNow.assign(wScale.size(), 0.f);
+    }
+
+    // PRECISION_INT16, 3x3: the input quantised with one scale per tensor and forward pass, from
+    // its largest magnitude, into the padded planes of pairs; the kernel's float outputs copied
+    // back as the FP32 direct path's.
+    void forwardInt16(const Mat& src, const Mat* skip, Mat& dst, std::vector<Mat>& internals)
+    {
+        const int H = src.size[2], W = src.size[3], d = dilation;
+        const Geometry g = geometry(H, W, int16Kernel.tileSize);
+        uint32_t* planes = reinterpret_cast<uint32_t*>(internals[0].ptr<float>());
+        float* flat = internals[1].ptr<float>();
+        for (int n = 0; n < src.size[0]; n++)
+        {
+            const float* in = src.ptr<float>(n);
+            // The largest magnitude, per chunk in parallel (cv::minMaxIdx is single-threaded and
+            // was a fifth of the layer's time), then over the chunks: the same value whatever the
+            // split.
+            const size_t total = size_t(cin) * H * W, chunk = 1 << 16;
+            const int chunks = int((total + chunk - 1) / chunk);
+            std::vector<float> maxima(chunks, 0.f);
+            parallel_for_(Range(0, chunks), [&](const Range& r) {
+                for (int k = r.start; k < r.end; k++)
+                    maxima[k] = int16Kernel.absMax(in + size_t(k) * chunk, std::min(chunk, total - size_t(k) * chunk));
             });
+            const double range = *std::max_element(maxima.begin(), maxima.end());
+            // An all-zero (or non-finite) input keeps scale 1: zeros stay zeros, the rest saturates.
+            const float sx = range > 0 && range < 1e30 ? float(range / kActivationLimit) : 1.f;
+            for (int o = 0; o < cout; o++)
+                scaleNow[o] = sx * wScale[o];
+            fast_convolution::QuantizeJob j;
+            j.input = in;
+            j.cin = cin;
+            j.height = H;
+            j.width = W;
+            j.dilation = d;
+            j.wp = g.wp;
+            j.planeStride = g.planeStride;
+            j.invScale = 1.f / sx;
+            j.limit = kActivationLimit;
+            j.output = planes;
+            parallel_for_(Range(0, pairs), [&](const Range& r) { int16Kernel.quantize(j, r.start, r.end); });
+
+            fast_convolution::Int16Problem p;
+            p.input = planes;
+            p.planeStride = g.planeStride;
+            p.pairs = pairs;
+            for (int ky = 0; ky < 3; ky++)
+                for (int kx = 0; kx < 3; kx++)
+                    p.offsets[ky * 3 + kx] = (ky * g.wp + kx) * d;
+            p.weights = packed16.data();
+            p.scale = scaleNow.data();
+            p.bias = bias.data();
+            p.cout = cout;
+            p.output = flat;
+            p.outStride = g.outStride;
+            p.activation = activation;
+            const int tiles = int(g.outStride / int16Kernel.tileSize);
+            parallel_for_(Range(0, tiles), [&](const Range& r) { int16Kernel.run3(p, r.start, r.end); },
+                          std::min(double(tiles), 8.0 * std::max(1, getNumThreads())));
+            copyOut(flat, g.outStride, g.wp, H, W, dst.ptr<float>(n), skip ? skip->ptr<float>(n) : nullptr);
         }
     }
 
@@ -422,13 +545,13 @@ private:
         return g;
     }
 
-    Geometry geometry(int H, int W) const
+    Geometry geometry(int H, int W, int tileSize) const
     {
         Geometry g;
         const int d = dilation;
         g.wp = W + 2 * d;
-        g.outStride = roundUp(size_t(H) * g.wp, size_t(kernel.tileSize));
-        g.planeStride = roundUp(size_t(H + 2 * d) * g.wp + kernel.tileSize + 2 * d, 16);
+        g.outStride = roundUp(size_t(H) * g.wp, size_t(tileSize));
+        g.planeStride = roundUp(size_t(H + 2 * d) * g.wp + tileSize + 2 * d, 16);
         return g;
     }
 
@@ -436,6 +559,13 @@ private:
     int dilation = 1, activation = 0, cin = 0, cout = 0, blocks = 0, taps = 9;
     bool winograd = false, residual = false;
     std::vector<float> packed, bias, wgWeights, zeros;
+    // PRECISION_INT16 (3x3 only): the kernel, s16 weights 2 to a word, their per-channel scales,
+    // and the per-forward scales (the input's folded in).
+    bool int16 = false;
+    int pairs = 0;
+    fast_convolution::Int16Kernel int16Kernel = {"none", 0, 0, nullptr, nullptr, nullptr};
+    std::vector<int32_t> packed16;
+    std::vector<float> wScale, scaleNow;
 };
 
 } // namespace
