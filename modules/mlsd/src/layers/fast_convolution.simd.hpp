@@ -77,11 +77,16 @@ void runTiles(const Problem& p, int tileBegin, int tileEnd)
     const int tile = VEC * NR;
     const int blocks = (p.cout + MR - 1) / MR;
     const v_float32 zero = vx_setzero_f32(), six = vx_setall_f32(6.f);
-    for (int t = tileBegin; t < tileEnd; t++)
-    {
-        const size_t q = size_t(t) * tile;
-        for (int b = 0; b < blocks; b++)
+    // 1x1: block by block over the range's tiles, so that each block writes its MR output planes
+    // as long sequential runs (tile by tile, a 96-channel layer wrote 96 planes 192 bytes at a
+    // time and ran at a third of its store bandwidth), the range's inputs staying in L2 for the
+    // next block. 3x3: tile by tile, every block reusing the tile's 9 taps of inputs from L1.
+    const int range = tileEnd - tileBegin, outer = TAPS == 1 ? blocks : range, inner = TAPS == 1 ? range : blocks;
+    for (int i = 0; i < outer; i++)
+        for (int j = 0; j < inner; j++)
         {
+            const int t = tileBegin + (TAPS == 1 ? j : i), b = TAPS == 1 ? i : j;
+            const size_t q = size_t(t) * tile;
             v_float32 acc[MR][NR];
             for (int m = 0; m < MR; m++)
                 for (int n = 0; n < NR; n++)
@@ -116,7 +121,6 @@ void runTiles(const Problem& p, int tileBegin, int tileEnd)
                     v_store(out + m * p.outStride + n * VEC, v);
                 }
         }
-    }
 }
 
 void run3(const Problem& p, int tileBegin, int tileEnd) { runTiles<9>(p, tileBegin, tileEnd); }
