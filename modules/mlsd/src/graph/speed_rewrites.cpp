@@ -8,9 +8,11 @@
 //     becomes the convolution's own auto_pad = SAME_UPPER. The stock network with the 3 Pad nodes
 //     folded, against the same network with them, same outputs: 320 tiny 0.91-0.93 of the time
 //     on 4.6 and 0.92-0.93 on 4.10, 512 large 0.97 on both. Applied on both.
-//  2. routeFastConvolutions: dense stride-1 3x3 and 1x1 convolutions go to the module's fast
-//     convolution layer (layers/fast_convolution_layer.cpp), with a following Relu / Clip(0, 6)
-//     and a residual Add fused into them. The whole network against that version's stock layers
+//  2. routeFastConvolutions: dense stride-1 3x3 and 1x1 convolutions and the stride-2 3x3 stem
+//     go to the module's fast convolution layer (layers/fast_convolution_layer.cpp), with a
+//     following Relu / Clip(0, 6) and a residual Add fused into them; with PRECISION_INT16 the
+//     stride-1 3x3 ones run on 16-bit integers. The stem (4 -> 32 channels, stride 2) routed:
+//     0.76-0.82 ms against 1.0-1.2 in cv::dnn 4.6 (320 tiny, 2 threads, alternated). The whole network against that version's stock layers
 //     (scripts/speed_compare.sh --versions): 2.7-3.7x faster on 4.6, 1.4-3.1x on 4.10, and every
 //     layer shape faster on 4.6. On 4.10 stock is ahead in cv::dnn's per-layer profile for the
 //     3x3 128->128 layers at 40x40 and 80x80 (0.81-0.94; its Winograd F(6x6, 3x3)), but leaving
@@ -122,9 +124,14 @@ int routeFastConvolutions(onnx::ModelProto& model, const std::string& kernel, in
                         dil[0] <= 64 && pads == std::vector<int64_t>(4, dil[0]);
         const bool k1 = k == std::vector<int64_t>{1, 1} && dil == std::vector<int64_t>{1, 1} &&
                         pads == std::vector<int64_t>(4, 0);
-        if (w.dims_size() != 4 || w.data_type() != onnx::TensorProto::FLOAT || !(k3 || k1) ||
-            s != std::vector<int64_t>{1, 1} || (group && group->i() != 1) ||
-            (autoPad && autoPad->s() != "NOTSET") || (bias && !inits.count(n.input(2))) || w.dims(1) < 4)
+        const bool noAutoPad = !autoPad || autoPad->s() == "NOTSET";
+        // Or a 3x3 stride-2 SAME_UPPER one, the stem (padIntoConvolution writes it so).
+        const bool stem = k == std::vector<int64_t>{3, 3} && s == std::vector<int64_t>{2, 2} &&
+                          dil == std::vector<int64_t>{1, 1} && pads == std::vector<int64_t>(4, 0) && autoPad &&
+                          autoPad->s() == "SAME_UPPER";
+        const bool stride1 = (k3 || k1) && s == std::vector<int64_t>{1, 1} && noAutoPad;
+        if (w.dims_size() != 4 || w.data_type() != onnx::TensorProto::FLOAT || !(stride1 || stem) ||
+            (group && group->i() != 1) || (bias && !inits.count(n.input(2))) || w.dims(1) < 4)
             continue;
 
         int act = fast_convolution::ACT_NONE;
@@ -155,7 +162,9 @@ int routeFastConvolutions(onnx::ModelProto& model, const std::string& kernel, in
         *n.add_attribute() = intAttr("mlsd_dilation", d);
         *n.add_attribute() = intAttr("mlsd_activation", act);
         *n.add_attribute() = stringAttr("mlsd_kernel", name);
-        if (k3 && precision != LineSegmentDetector::PRECISION_FP32)
+        if (stem)
+            *n.add_attribute() = intAttr("mlsd_stride", 2);
+        else if (k3 && precision != LineSegmentDetector::PRECISION_FP32)
             *n.add_attribute() = intAttr("mlsd_precision", precision);
         routed++;
     }
@@ -179,9 +188,9 @@ int routeFastConvolutions(onnx::ModelProto& model, const std::string& kernel, in
             if (!producer.count(mine) || uses[mine] != 1 || inits.count(other))
                 continue;
             onnx::NodeProto& conv = *g.mutable_node(producer[mine]);
-            bool fused = false;
+            bool fused = false;  // already has a residual, or changes the size (stride 2)
             for (const auto& a : conv.attribute())
-                fused = fused || a.name() == "mlsd_residual";
+                fused = fused || a.name() == "mlsd_residual" || a.name() == "mlsd_stride";
             // The other operand must exist when the convolution runs: a graph input, or made by
             // an earlier node (the importer builds layers in node order).
             const bool before = !producer.count(other) || producer[other] < producer[mine];

@@ -40,10 +40,13 @@ public:
         dilation = params.get<int>("mlsd_dilation", 1);
         activation = params.get<int>("mlsd_activation", fast_convolution::ACT_NONE);
         residual = params.get<int>("mlsd_residual", 0) != 0;
+        stride = params.get<int>("mlsd_stride", 1);
         if (blobs.empty() || blobs.size() > 2 || blobs[0].dims != 4 || blobs[0].type() != CV_32F ||
             blobs[0].size[2] != blobs[0].size[3] || (blobs[0].size[2] != 3 && blobs[0].size[2] != 1) ||
-            dilation < 1 || dilation > 64)
-            CV_Error(Error::StsBadArg, "mlsd: MlsdFastConvolution '" + name + "' needs a float 3x3 or 1x1 weight and a dilation in 1..64");
+            dilation < 1 || dilation > 64 || (stride != 1 && stride != 2) ||
+            (stride == 2 && (blobs[0].size[2] != 3 || dilation != 1 || params.get<int>("mlsd_residual", 0) != 0)))
+            CV_Error(Error::StsBadArg, "mlsd: MlsdFastConvolution '" + name + "' needs a float 3x3 or 1x1 weight, a dilation in 1..64, "
+                                       "stride 1 (or 2 for a plain 3x3 without residual)");
         taps = blobs[0].size[2] * blobs[0].size[3];
         cout = blobs[0].size[0];
         cin = blobs[0].size[1];
@@ -70,12 +73,12 @@ public:
 
         // PRECISION_INT16: the 3x3 layers run the INT16 kernel, direct (the 1x1 ones, memory-bound
         // in M-LSD, stay FP32: doc/performance.md, "Reduced precision").
-        int16 = taps == 9 && params.get<int>("mlsd_precision", LineSegmentDetector::PRECISION_FP32) == LineSegmentDetector::PRECISION_INT16;
+        int16 = taps == 9 && stride == 1 && params.get<int>("mlsd_precision", LineSegmentDetector::PRECISION_FP32) == LineSegmentDetector::PRECISION_INT16;
         if (int16)
             packInt16(w);
 
         // Winograd F(4x4, 3x3) where it pays (see useWinograd).
-        winograd = !int16 && taps == 9 && dilation == 1 && cin >= 32 && cout >= 32 && kernel.winogradInput;
+        winograd = !int16 && taps == 9 && stride == 1 && dilation == 1 && cin >= 32 && cout >= 32 && kernel.winogradInput;
         if (winograd)
         {
             // U[xi] = (G g G^T) per (o, c), packed per xi as the 1x1 kernel reads weights, with
@@ -112,6 +115,12 @@ public:
                                        " channels" + (residual ? " and a residual" : ""));
         outputs.assign(1, inputs[0]);
         outputs[0][1] = cout;
+        if (stride == 2)
+        {
+            // auto_pad SAME_UPPER (graph/speed_rewrites.cpp routes no other stride-2 padding).
+            outputs[0][2] = (inputs[0][2] + 1) / 2;
+            outputs[0][3] = (inputs[0][3] + 1) / 2;
+        }
         if (residual && inputs[1] != outputs[0])
             CV_Error(Error::StsBadArg, "mlsd: MlsdFastConvolution '" + name + "': the residual input's shape differs from the output's");
         if (int64(inputs[0][0]) * std::max(cin, cout) * (inputs[0][2] + 8) * (inputs[0][3] + 8) > int64(INT_MAX) / 4)
@@ -121,6 +130,13 @@ public:
             // The positions past the last whole tile, run through small zero-padded buffers.
             internals.assign(1, dnn::MatShape{1, cin * kernel.tileSize});
             internals.push_back(dnn::MatShape{1, cout * kernel.tileSize});
+            return false;
+        }
+        if (stride == 2)
+        {
+            const Stride2Geometry g = stride2Geometry(inputs[0][2], inputs[0][3]);
+            internals.assign(1, dnn::MatShape{1, int(size_t(cin) * 4 * g.phaseStride)});
+            internals.push_back(dnn::MatShape{1, int(size_t(cout) * g.outStride)});
             return false;
         }
         if (int16)
@@ -156,6 +172,8 @@ public:
         const Mat* skip = residual ? &inputs[1] : nullptr;
         if (taps == 1)
             return forward1x1(src, skip, dst, internals);
+        if (stride == 2)
+            return forwardStride2(src, dst, internals);
         if (int16)
             return forwardInt16(src, skip, dst, internals);
         if (useWinograd(src.size[2], src.size[3]))
@@ -196,6 +214,55 @@ public:
             const int tiles = int(g.outStride / kernel.tileSize);
             runParallel(p, tiles, kernel.run3);
             copyOut(flat, g.outStride, g.wp, H, W, dst.ptr<float>(n), skip ? skip->ptr<float>(n) : nullptr);
+        }
+    }
+
+    // Stride 2, auto_pad SAME_UPPER (the stem): the padded input split into its 4 phases (even /
+    // odd rows x even / odd columns), so that each tap reads one phase at a constant offset on
+    // the Ho x (Wo + 1) output grid, and the stride-1 direct kernel runs it unchanged.
+    void forwardStride2(const Mat& src, Mat& dst, std::vector<Mat>& internals)
+    {
+        const int H = src.size[2], W = src.size[3], Ho = (H + 1) / 2, Wo = (W + 1) / 2;
+        const Stride2Geometry g = stride2Geometry(H, W);
+        // SAME_UPPER: the total padding is split with the odd one after.
+        const int padTop = std::max((Ho - 1) * 2 + 3 - H, 0) / 2, padLeft = std::max((Wo - 1) * 2 + 3 - W, 0) / 2;
+        float* phases = internals[0].ptr<float>();
+        float* flat = internals[1].ptr<float>();
+        fast_convolution::Problem p = problem();
+        p.input = phases;
+        p.planeStride = 4 * g.phaseStride;
+        for (int ky = 0; ky < 3; ky++)
+            for (int kx = 0; kx < 3; kx++)
+                p.offsets[ky * 3 + kx] = int(((ky % 2) * 2 + kx % 2) * g.phaseStride) + (ky / 2) * g.wp + kx / 2;
+        p.output = flat;
+        p.outStride = g.outStride;
+        for (int n = 0; n < src.size[0]; n++)
+        {
+            const float* in = src.ptr<float>(n);
+            // Phase (py, px), element (r, c): padded row 2 r + py, column 2 c + px.
+            parallel_for_(Range(0, cin * 4), [&](const Range& r) {
+                for (int k = r.start; k < r.end; k++)
+                {
+                    const int c = k / 4, py = (k % 4) / 2, px = k % 2;
+                    float* plane = phases + size_t(k) * g.phaseStride;
+                    std::fill(plane, plane + g.phaseStride, 0.f);
+                    const float* s = in + size_t(c) * H * W;
+                    // Columns col with 0 <= 2 col + px - padLeft < W, a branch-free inner loop.
+                    const int x0 = px - padLeft, c0 = x0 < 0 ? (1 - x0) / 2 : 0, c1 = std::min(Wo, (W - 1 - x0) / 2) + 1;
+                    for (int row = 0; row <= Ho; row++)
+                    {
+                        const int y = 2 * row + py - padTop;
+                        if (y < 0 || y >= H)
+                            continue;
+                        float* d = plane + size_t(row) * g.wp;
+                        const float* sr = s + size_t(y) * W + x0;
+                        for (int col = c0; col < c1; col++)
+                            d[col] = sr[2 * col];
+                    }
+                }
+            });
+            runParallel(p, int(g.outStride / kernel.tileSize), kernel.run3);
+            copyOut(flat, g.outStride, g.wp, Ho, Wo, dst.ptr<float>(n), nullptr);
         }
     }
 
@@ -521,6 +588,23 @@ private:
         size_t outRowLen, outPhaseOffset, outPlaneStride;
     };
 
+    struct Stride2Geometry
+    {
+        int wp;              // phase row length, Wo + 1
+        size_t phaseStride;  // one phase plane, (Ho + 1) rows, plus what the last tile's loads read beyond it
+        size_t outStride;    // Ho * wp positions, rounded up to whole tiles
+    };
+
+    Stride2Geometry stride2Geometry(int H, int W) const
+    {
+        Stride2Geometry g;
+        const int Ho = (H + 1) / 2, Wo = (W + 1) / 2;
+        g.wp = Wo + 1;
+        g.outStride = roundUp(size_t(Ho) * g.wp, size_t(kernel.tileSize));
+        g.phaseStride = roundUp(size_t(Ho + 1) * g.wp + kernel.tileSize + 2, 16);
+        return g;
+    }
+
     WinogradGeometry winogradGeometry(int H, int W) const
     {
         WinogradGeometry g;
@@ -556,7 +640,7 @@ private:
     }
 
     fast_convolution::Kernel kernel;
-    int dilation = 1, activation = 0, cin = 0, cout = 0, blocks = 0, taps = 9;
+    int dilation = 1, stride = 1, activation = 0, cin = 0, cout = 0, blocks = 0, taps = 9;
     bool winograd = false, residual = false;
     std::vector<float> packed, bias, wgWeights, zeros;
     // PRECISION_INT16 (3x3 only): the kernel, s16 weights 2 to a word, their per-channel scales,
