@@ -141,10 +141,7 @@ TEST_P(Mlsd_FastConvolution, int16_matches_its_quantisation_and_cv_dnn)
     if (c.k != 3)
         return;
     if (!cv::mlsd::detail::int16Available())
-    {
-        std::printf("[ skipped ] PRECISION_INT16: this build or CPU has no AVX-512 VNNI\n");
-        return;
-    }
+        MLSD_SKIP("PRECISION_INT16: this build or CPU has no AVX-512 VNNI");
     Mat input(std::vector<int>{1, c.cin, c.h, c.w}, CV_32F);
     const float range = c.activation == "Clip6" ? 30.f : 3.f;
     randu(input, -range, range);
@@ -241,9 +238,55 @@ INSTANTIATE_TEST_CASE_P(Layers, Mlsd_FastConvolution, testing::Values(
     ConvCase{128, 128, 162, 160, 3, 1, "Relu", true},
     ConvCase{24, 24, 13, 9, 1, 1, "", true}), convCaseName);
 
+// The stem: a 3x3 stride-2 convolution with auto_pad SAME_UPPER (as padIntoConvolution writes the
+// released models' stems) and ReLU6, 4 -> 32 channels, at an even size (no padding before) and an
+// odd one (one row and column before): every kernel against cv::dnn's own convolution.
+TEST(Mlsd_FastConvolution, stride2_stem_matches_cv_dnn_with_every_kernel)
+{
+    for (Size size : {Size(64, 48), Size(35, 33)})
+    {
+        using namespace onnx_builder;
+        RNG rng(4321);
+        const int cin = 4, cout = 32, ho = (size.height + 1) / 2, wo = (size.width + 1) / 2;
+        onnx::ModelProto m = model("stem");
+        onnx::GraphProto* g = m.mutable_graph();
+        addValue(g->add_input(), "x", {1, cin, size.height, size.width});
+        addValue(g->add_output(), "y", {1, cout, ho, wo});
+        addFloatTensor(g, "w", {cout, cin, 3, 3}, rng, 0.5f);
+        addFloatTensor(g, "b", {cout}, rng, 0.5f);
+        onnx::NodeProto* n = addNode(g, "Conv", "conv", {"x", "w", "b"}, {"t"});
+        addInts(n, "kernel_shape", {3, 3});
+        addInts(n, "strides", {2, 2});
+        onnx::AttributeProto* pad = n->add_attribute();
+        pad->set_name("auto_pad");
+        pad->set_type(onnx::AttributeProto::STRING);
+        pad->set_s("SAME_UPPER");
+        onnx::NodeProto* r = addNode(g, "Clip", "act", {"t"}, {"y"});
+        addFloat(r, "min", 0.f);
+        addFloat(r, "max", 6.f);
+        Mat input(std::vector<int>{1, cin, size.height, size.width}, CV_32F);
+        randu(input, -3.f, 3.f);
+        const Mat ref = forward(m, input);
+        ASSERT_EQ(ref.size[2], ho);
+        ASSERT_EQ(ref.size[3], wo);
+        for (const std::string& kernel : kernels())
+        {
+            SCOPED_TRACE("kernel " + kernel + ", " + std::to_string(size.width) + "x" + std::to_string(size.height));
+            onnx::ModelProto routed = m;
+            ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(routed, kernel), 1);
+            std::vector<std::string> types;
+            const Mat got = forward(routed, input, &types);
+            EXPECT_EQ(std::count(types.begin(), types.end(), "MlsdFastConvolution"), 1);
+            ASSERT_EQ(got.size, ref.size);
+            EXPECT_LE(cv::norm(ref, got, NORM_INF), 2e-5 * std::max(1.0, cv::norm(ref, NORM_INF)));
+        }
+    }
+}
+
 TEST(Mlsd_FastConvolution, leaves_other_convolutions_alone)
 {
-    // Stride 2, depthwise, 5x5: cv::dnn's own layer runs them.
+    // Stride 2 with explicit padding (of stride 2, only the SAME_UPPER stem is routed),
+    // depthwise, 5x5: cv::dnn's own layer runs them.
     onnx::ModelProto strided = convModel(ConvCase{16, 16, 32, 32, 3, 1, ""}, 2);
     onnx::ModelProto depthwise = convModel(ConvCase{16, 16, 32, 32, 3, 1, ""}, 1, 16);
     onnx::ModelProto k5 = convModel(ConvCase{16, 16, 32, 32, 5, 1, ""});

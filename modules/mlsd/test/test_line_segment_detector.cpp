@@ -5,8 +5,10 @@
 // types LSD takes, its outputs, and its settings.
 
 #include "test_precomp.hpp"
+#include "../src/mlsd_stages.hpp"
 
 #include <cstdio>
+#include <functional>
 #include <fstream>
 
 namespace opencv_test { namespace {
@@ -189,6 +191,7 @@ TEST(Mlsd_Params, write_then_read_round_trips)
     p.target = cv::dnn::DNN_TARGET_CPU;
     p.fastConvolution = false;
     p.fastConvolutionKernel = "scalar";
+    p.precision = cv::mlsd::LineSegmentDetector::PRECISION_INT16;
     FileStorage out(".yml", FileStorage::WRITE | FileStorage::MEMORY);
     out << "params" << "{";
     p.write(out);
@@ -207,6 +210,7 @@ TEST(Mlsd_Params, write_then_read_round_trips)
     EXPECT_TRUE(q.keepAspectRatio);
     EXPECT_FALSE(q.fastConvolution);
     EXPECT_EQ(q.fastConvolutionKernel, "scalar");
+    EXPECT_EQ(q.precision, int(cv::mlsd::LineSegmentDetector::PRECISION_INT16));
     // Absent fields keep their value.
     Params d;
     d.read(FileNode());
@@ -216,6 +220,54 @@ TEST(Mlsd_Params, write_then_read_round_trips)
     EXPECT_TRUE(d.clipToImage);
     EXPECT_TRUE(d.fastConvolution);
     EXPECT_EQ(d.fastConvolutionKernel, "auto");
+    EXPECT_EQ(d.precision, int(cv::mlsd::LineSegmentDetector::PRECISION_FP32));
+}
+
+// The cv::Exception code @p f throws, 0 when it throws none.
+int errorCode(const std::function<void()>& f)
+{
+    try
+    {
+        f();
+    }
+    catch (const cv::Exception& e)
+    {
+        return e.code;
+    }
+    return 0;
+}
+
+// Params::precision: an unknown value, or INT16 where it cannot run, is refused at create and at
+// setParams, and the detector keeps working after a refused setParams.
+TEST(Mlsd_Params, a_precision_that_cannot_run_is_refused)
+{
+    const std::string model = findModel("mlsd_320x320_tiny.onnx");
+    Params bad;
+    bad.precision = 7;
+    EXPECT_EQ(errorCode([&] { cv::mlsd::createLineSegmentDetector(model, bad); }), Error::StsOutOfRange);
+    Params stock;
+    stock.fastConvolution = false;
+    stock.precision = cv::mlsd::LineSegmentDetector::PRECISION_INT16;
+    EXPECT_EQ(errorCode([&] { cv::mlsd::createLineSegmentDetector(model, stock); }), Error::StsNotImplemented);
+    Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(model);
+    Mat img = imread(findDataFile("images/building.jpg"));
+    std::vector<Vec4f> before, after;
+    lsd->detect(img, before);
+    EXPECT_EQ(errorCode([&] { lsd->setParams(bad); }), Error::StsOutOfRange);
+    Params int16;
+    int16.precision = cv::mlsd::LineSegmentDetector::PRECISION_INT16;
+    if (cv::mlsd::detail::int16Available())
+    {
+        lsd->setParams(int16);
+        std::vector<Vec4f> reduced;
+        lsd->detect(img, reduced);
+        EXPECT_FALSE(reduced.empty());
+        lsd->setParams(Params());
+    }
+    else
+        EXPECT_EQ(errorCode([&] { lsd->setParams(int16); }), Error::StsNotImplemented);
+    lsd->detect(img, after);
+    EXPECT_EQ(before, after);
 }
 
 TEST(Mlsd_Detector, empty_image_and_unsupported_types_are_refused)

@@ -5,6 +5,7 @@
 // Each hostile input must give valid segments or a cv::Exception that says what is wrong.
 
 #include "test_precomp.hpp"
+#include "../src/mlsd_stages.hpp"
 #include "test_onnx_builder.hpp"
 
 
@@ -23,6 +24,22 @@ typedef cv::mlsd::LineSegmentDetector::Params Params;
 Ptr<cv::mlsd::LineSegmentDetector> tinyDetector(const Params& p = Params())
 {
     return cv::mlsd::createLineSegmentDetector(findModel("mlsd_320x320_tiny.onnx"), p);
+}
+
+// The precisions this build and CPU run: FP32, and INT16 where there is AVX-512 VNNI.
+std::vector<int> precisions()
+{
+    std::vector<int> p{cv::mlsd::LineSegmentDetector::PRECISION_FP32};
+    if (cv::mlsd::detail::int16Available())
+        p.push_back(cv::mlsd::LineSegmentDetector::PRECISION_INT16);
+    return p;
+}
+
+Params withPrecision(int precision)
+{
+    Params p;
+    p.precision = precision;
+    return p;
 }
 
 void expectValidLines(const std::vector<Vec4f>& lines, Size size, const std::string& what)
@@ -68,7 +85,10 @@ onnx::ModelProto officialTiny()
 
 TEST(Mlsd_HostileImage, tiny_and_huge_images_give_valid_lines)
 {
-    Ptr<cv::mlsd::LineSegmentDetector> lsd = tinyDetector();
+  for (int precision : precisions())
+  {
+    SCOPED_TRACE("precision " + std::to_string(precision));
+    Ptr<cv::mlsd::LineSegmentDetector> lsd = tinyDetector(withPrecision(precision));
     RNG rng(12345);
     for (Size sz : {Size(1, 1), Size(2, 3), Size(3, 2), Size(1, 700)})
     {
@@ -85,11 +105,15 @@ TEST(Mlsd_HostileImage, tiny_and_huge_images_give_valid_lines)
     ASSERT_NO_THROW(lsd->detect(huge, lines));
     expectValidLines(lines, huge.size(), "10000x10000");
     EXPECT_GE(lines.size(), 5u);  // ten long bars on black
+  }
 }
 
 TEST(Mlsd_HostileImage, flat_and_noise_images_give_valid_lines)
 {
-    Ptr<cv::mlsd::LineSegmentDetector> lsd = tinyDetector();
+  for (int precision : precisions())
+  {
+    SCOPED_TRACE("precision " + std::to_string(precision));
+    Ptr<cv::mlsd::LineSegmentDetector> lsd = tinyDetector(withPrecision(precision));
     Mat black(480, 640, CV_8UC3, Scalar::all(0)), white(480, 640, CV_8UC3, Scalar::all(255)), noise(480, 640, CV_8UC3);
     RNG rng(7);
     rng.fill(noise, RNG::UNIFORM, 0, 256);
@@ -101,6 +125,7 @@ TEST(Mlsd_HostileImage, flat_and_noise_images_give_valid_lines)
         expectValidLines(lines, img.size(), "flat/noise");
         for (float s : scores) { EXPECT_GT(s, 0.1f); EXPECT_LE(s, 1.f); }
     }
+  }
 }
 
 TEST(Mlsd_HostileImage, other_depths_match_their_8bit_equivalent)
@@ -379,9 +404,11 @@ TEST(Mlsd_Determinism, bit_identical_across_runs_and_thread_counts)
 {
     const std::vector<Mat> images = sharedImages();
     const int threadsBefore = getNumThreads();
+    for (int precision : precisions())
     for (const char* model : {"mlsd_320x320_tiny.onnx", "mlsd_512x512_large.onnx"})
     {
-        Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(findModel(model));
+        SCOPED_TRACE("precision " + std::to_string(precision));
+        Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(findModel(model), withPrecision(precision));
         for (size_t i = 0; i < images.size(); i++)
         {
             std::vector<Vec4f> a, b, c;
