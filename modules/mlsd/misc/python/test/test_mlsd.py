@@ -74,6 +74,27 @@ class MlsdTest(unittest.TestCase):
         with self.assertRaises(cv2.error):
             cv2.mlsd.createLineSegmentDetector(model, params)
 
+    def test_int16_precision_finds_the_fp32_lines(self):
+        # The class-scope enum, by the name the generator gives it (4.10: cv2.mlsd.LineSegmentDetector_PRECISION_INT16).
+        int16 = getattr(cv2.mlsd, "LineSegmentDetector_PRECISION_INT16", None)
+        if int16 is None:
+            int16 = getattr(cv2, "mlsd_LineSegmentDetector").PRECISION_INT16
+        self.assertEqual(int16, 1)
+        img = cv2.imread(os.path.join(DATA, "images", "building.jpg"))
+        model = os.path.join(MODELS, "mlsd_320x320_tiny.onnx")
+        params = cv2.mlsd_LineSegmentDetector_Params()
+        params.precision = int16
+        try:
+            lsd = cv2.mlsd.createLineSegmentDetector(model, params)
+        except cv2.error as e:
+            self.assertIn("VNNI", str(e))
+            self.skipTest("PRECISION_INT16: no AVX-512 VNNI here")
+        reduced = lsd.detect(img)[0].reshape(-1, 4)
+        full = cv2.mlsd.createLineSegmentDetector(model).detect(img)[0].reshape(-1, 4)
+        print("cv2.mlsd: int16 %d segments, fp32 %d" % (len(reduced), len(full)))
+        self.assertLessEqual(unmatched(full, reduced), max(1, len(full) // 33))
+        self.assertLessEqual(unmatched(reduced, full), max(1, len(reduced) // 33))
+
     def test_bad_model_raises_cv2_error(self):
         with self.assertRaises(cv2.error):
             cv2.mlsd.createLineSegmentDetector("/nonexistent.onnx")
