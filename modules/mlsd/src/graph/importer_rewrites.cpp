@@ -175,6 +175,12 @@ private:
         {
             if (!allowed.count(n.op_type()) || (!n.domain().empty() && n.domain() != "ai.onnx"))
                 fail(what, "node '" + n.name() + "' is a " + n.op_type() + ", which M-LSD graphs do not use (not an M-LSD model?)");
+            // An attribute given twice: OpenCV's importer takes the last, the rewrites here read
+            // the first (findAttr), so the two would build different layers.
+            std::set<std::string> names;
+            for (const auto& a : n.attribute())
+                if (!names.insert(a.name()).second)
+                    fail(what, n.op_type() + " node '" + n.name() + "' gives its attribute '" + a.name() + "' twice");
             // The importer passes any mode on, and cv::dnn's padding layer refuses an unknown one
             // only at the first forward pass (found by fuzz_model_loader).
             const onnx::AttributeProto* mode = n.op_type() == "Pad" ? findAttr(n, "mode") : nullptr;

@@ -43,11 +43,23 @@ struct Problem
     const float* weights;  //!< packed [ceil(cout / MR)][cin][taps][MR], zero beyond cout
     const float* bias;     //!< [ceil(cout / MR) * MR]
     int cout;
-    float* output;         //!< cout planes of flattened positions, outStride floats apart
+    float* output;         //!< cout planes, outStride floats apart, see outWidth
     size_t outStride;
     int activation;        //!< Activation
     const float* residual; //!< added after the activation, laid out as output; or nullptr
+    //! 0: output (and residual) hold the flattened positions themselves. Else the positions are
+    //! rows of rowLen of which the first outWidth are the layer's: the kernel writes those (and
+    //! reads the residual) as outRows x outWidth planes, and drops the rest.
+    int outWidth, rowLen, outRows;
 };
+
+//! Where the flattened position @p q goes in an outRows x outWidth plane (Problem::outWidth > 0),
+//! -1 where it is dropped (a padding column, or past the last row).
+inline long outputIndex(int q, int outWidth, int rowLen, int outRows)
+{
+    const int y = q / rowLen, x = q - y * rowLen;
+    return y < outRows && x < outWidth ? long(y) * outWidth + x : -1;
+}
 
 // Output tile side of the Winograd convolution, F(kWinogradM x kWinogradM, 3x3).
 const int kWinogradM = 4;
@@ -104,6 +116,8 @@ struct Int16Problem
     float* output;         //!< as Problem::output
     size_t outStride;
     int activation;
+    const float* residual; //!< as Problem::residual
+    int outWidth, rowLen, outRows;  //!< as Problem's
 };
 
 // The quantisation of a layer's input into Int16Problem::input's padded planes of pairs.

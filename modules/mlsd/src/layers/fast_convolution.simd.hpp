@@ -110,16 +110,43 @@ void runTiles(const Problem& p, int tileBegin, int tileEnd)
                     }
                 }
             }
-            float* out = p.output + size_t(b) * MR * p.outStride + q;
-            const float* res = p.residual ? p.residual + size_t(b) * MR * p.outStride + q : nullptr;
+            // Where each vector goes: the flattened positions themselves, or (outWidth > 0) its
+            // place in the output planes when it lies within one row of them, else lane by lane.
+            long at[NR];
+            for (int n = 0; n < NR; n++)
+            {
+                const int q0 = int(q) + n * VEC;
+                at[n] = q0;
+                if (p.outWidth)
+                {
+                    const long first = outputIndex(q0, p.outWidth, p.rowLen, p.outRows);
+                    at[n] = first >= 0 && outputIndex(q0 + VEC - 1, p.outWidth, p.rowLen, p.outRows) == first + VEC - 1 ? first : -1;
+                }
+            }
             for (int m = 0; m < MR && b * MR + m < p.cout; m++)
+            {
+                float* out = p.output + size_t(b * MR + m) * p.outStride;
+                const float* res = p.residual ? p.residual + size_t(b * MR + m) * p.outStride : nullptr;
                 for (int n = 0; n < NR; n++)
                 {
                     v_float32 v = activate(acc[m][n], p.activation, zero, six);
-                    if (res)
-                        v = add(v, vx_load(res + m * p.outStride + n * VEC));
-                    v_store(out + m * p.outStride + n * VEC, v);
+                    if (at[n] >= 0)
+                    {
+                        if (res)
+                            v = add(v, vx_load(res + at[n]));
+                        v_store(out + at[n], v);
+                        continue;
+                    }
+                    float lanes[VEC];
+                    v_store(lanes, v);
+                    for (int i = 0; i < VEC; i++)
+                    {
+                        const long k = outputIndex(int(q) + n * VEC + i, p.outWidth, p.rowLen, p.outRows);
+                        if (k >= 0)
+                            out[k] = res ? lanes[i] + res[k] : lanes[i];
+                    }
                 }
+            }
         }
 }
 

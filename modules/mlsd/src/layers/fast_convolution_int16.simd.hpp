@@ -47,13 +47,16 @@ namespace {
 // accumulators, 3 inputs, the broadcast weight comes from memory.
 const int MR = 8, NR = 3, VEC = 16;
 
-// The int32 sums of one output channel's NR vectors to floats: scale, bias, activation, stored.
-inline void storeRow(const Int16Problem& p, int o, float* out, __m512i s0, __m512i s1, __m512i s2)
+// The int32 sums of one output channel's NR vectors to floats: scale, bias, activation, the
+// residual, stored where at[n] says (as the FP32 kernel: -1 lane by lane, else its place).
+inline void storeRow(const Int16Problem& p, int o, int q, const long* at, __m512i s0, __m512i s1, __m512i s2)
 {
     if (o >= p.cout)
         return;
     const __m512 s = _mm512_set1_ps(p.scale[o]), b = _mm512_set1_ps(p.bias[o]);
     const __m512i sums[NR] = {s0, s1, s2};
+    float* out = p.output + size_t(o) * p.outStride;
+    const float* res = p.residual ? p.residual + size_t(o) * p.outStride : nullptr;
     for (int n = 0; n < NR; n++)
     {
         __m512 v = _mm512_fmadd_ps(_mm512_cvtepi32_ps(sums[n]), s, b);
@@ -61,7 +64,21 @@ inline void storeRow(const Int16Problem& p, int o, float* out, __m512i s0, __m51
             v = _mm512_max_ps(v, _mm512_setzero_ps());
         if (p.activation == ACT_RELU6)
             v = _mm512_min_ps(v, _mm512_set1_ps(6.f));
-        _mm512_storeu_ps(out + n * VEC, v);
+        if (at[n] >= 0)
+        {
+            if (res)
+                v = _mm512_add_ps(v, _mm512_loadu_ps(res + at[n]));
+            _mm512_storeu_ps(out + at[n], v);
+            continue;
+        }
+        float lanes[VEC];
+        _mm512_storeu_ps(lanes, v);
+        for (int i = 0; i < VEC; i++)
+        {
+            const long k = outputIndex(q + n * VEC + i, p.outWidth, p.rowLen, p.outRows);
+            if (k >= 0)
+                out[k] = res ? lanes[i] + res[k] : lanes[i];
+        }
     }
 }
 
@@ -87,7 +104,7 @@ inline void dotAdd(__m512i& acc, __m512i a, __m512i b)
         dotAdd(a##m##1, x1, wv);                                   \
         dotAdd(a##m##2, x2, wv);                                   \
     }
-#define MLSD_INT16_STORE(m) storeRow(p, b * MR + m, out + size_t(m) * p.outStride, a##m##0, a##m##1, a##m##2);
+#define MLSD_INT16_STORE(m) storeRow(p, b * MR + m, int(q), at, a##m##0, a##m##1, a##m##2);
 
 void run3(const Int16Problem& p, int tileBegin, int tileEnd)
 {
@@ -112,7 +129,13 @@ void run3(const Int16Problem& p, int tileBegin, int tileEnd)
                     MLSD_INT16_ROWS(MLSD_INT16_ACCUMULATE)
                 }
             }
-            float* out = p.output + size_t(b) * MR * p.outStride + q;
+            long at[NR];
+            for (int n = 0; n < NR; n++)
+            {
+                const int q0 = int(q) + n * VEC;
+                const long first = outputIndex(q0, p.outWidth, p.rowLen, p.outRows);
+                at[n] = first >= 0 && outputIndex(q0 + VEC - 1, p.outWidth, p.rowLen, p.outRows) == first + VEC - 1 ? first : -1;
+            }
             MLSD_INT16_ROWS(MLSD_INT16_STORE)
         }
     }

@@ -136,7 +136,6 @@ public:
         {
             const Stride2Geometry g = stride2Geometry(inputs[0][2], inputs[0][3]);
             internals.assign(1, dnn::MatShape{1, int(size_t(cin) * 4 * g.phaseStride)});
-            internals.push_back(dnn::MatShape{1, int(size_t(cout) * g.outStride)});
             return false;
         }
         if (int16)
@@ -144,7 +143,6 @@ public:
             // Quads of u8 are 4 bytes a position, as floats: the planes fit a float buffer.
             const Geometry g = geometry(inputs[0][2], inputs[0][3], int16Kernel.tileSize);
             internals.assign(1, dnn::MatShape{1, int(size_t(pairs) * g.planeStride)});
-            internals.push_back(dnn::MatShape{1, int(size_t(cout) * g.outStride)});
             return false;
         }
         if (useWinograd(inputs[0][2], inputs[0][3]))
@@ -156,7 +154,6 @@ public:
         }
         const Geometry g = geometry(inputs[0][2], inputs[0][3], kernel.tileSize);
         internals.assign(1, dnn::MatShape{1, int(size_t(cin) * g.planeStride)});
-        internals.push_back(dnn::MatShape{1, int(size_t(cout) * g.outStride)});
         return false;
     }
 
@@ -181,16 +178,17 @@ public:
         const int H = src.size[2], W = src.size[3], d = dilation;
         const Geometry g = geometry(H, W, kernel.tileSize);
         float* padded = internals[0].ptr<float>();
-        float* flat = internals[1].ptr<float>();
-
         fast_convolution::Problem p = problem();
         p.input = padded;
         p.planeStride = g.planeStride;
         for (int ky = 0; ky < 3; ky++)
             for (int kx = 0; kx < 3; kx++)
                 p.offsets[ky * 3 + kx] = (ky * g.wp + kx) * d;
-        p.output = flat;
-        p.outStride = g.outStride;
+        // The kernel writes the H x W output planes (and adds the residual) itself.
+        p.outStride = size_t(H) * W;
+        p.outWidth = W;
+        p.rowLen = g.wp;
+        p.outRows = H;
 
         for (int n = 0; n < src.size[0]; n++)
         {
@@ -211,9 +209,9 @@ public:
                     std::fill(plane + size_t(H + d) * g.wp + d, plane + g.planeStride, 0.f);
                 }
             });
-            const int tiles = int(g.outStride / kernel.tileSize);
-            runParallel(p, tiles, kernel.run3);
-            copyOut(flat, g.outStride, g.wp, H, W, dst.ptr<float>(n), skip ? skip->ptr<float>(n) : nullptr);
+            p.output = dst.ptr<float>(n);
+            p.residual = skip ? skip->ptr<float>(n) : nullptr;
+            runParallel(p, int(g.outStride / kernel.tileSize), kernel.run3);
         }
     }
 
@@ -227,15 +225,16 @@ public:
         // SAME_UPPER: the total padding is split with the odd one after.
         const int padTop = std::max((Ho - 1) * 2 + 3 - H, 0) / 2, padLeft = std::max((Wo - 1) * 2 + 3 - W, 0) / 2;
         float* phases = internals[0].ptr<float>();
-        float* flat = internals[1].ptr<float>();
         fast_convolution::Problem p = problem();
         p.input = phases;
         p.planeStride = 4 * g.phaseStride;
         for (int ky = 0; ky < 3; ky++)
             for (int kx = 0; kx < 3; kx++)
                 p.offsets[ky * 3 + kx] = int(((ky % 2) * 2 + kx % 2) * g.phaseStride) + (ky / 2) * g.wp + kx / 2;
-        p.output = flat;
-        p.outStride = g.outStride;
+        p.outStride = size_t(Ho) * Wo;
+        p.outWidth = Wo;
+        p.rowLen = g.wp;
+        p.outRows = Ho;
         for (int n = 0; n < src.size[0]; n++)
         {
             const float* in = src.ptr<float>(n);
@@ -261,30 +260,9 @@ public:
                     }
                 }
             });
+            p.output = dst.ptr<float>(n);
             runParallel(p, int(g.outStride / kernel.tileSize), kernel.run3);
-            copyOut(flat, g.outStride, g.wp, Ho, Wo, dst.ptr<float>(n), nullptr);
         }
-    }
-
-    // Flattened positions back to H x W planes, dropping the 2d padding columns, plus the residual.
-    void copyOut(const float* flat, size_t outStride, int wp, int H, int W, float* out, const float* res) const
-    {
-        parallel_for_(Range(0, cout), [&](const Range& r) {
-            for (int o = r.start; o < r.end; o++)
-                for (int y = 0; y < H; y++)
-                {
-                    const float* f = flat + size_t(o) * outStride + size_t(y) * wp;
-                    float* d = out + (size_t(o) * H + y) * W;
-                    if (res)
-                    {
-                        const float* s = res + (size_t(o) * H + y) * W;
-                        for (int x = 0; x < W; x++)
-                            d[x] = f[x] + s[x];
-                    }
-                    else
-                        std::copy(f, f + W, d);
-                }
-        });
     }
 
     // 16-bit data (PRECISION_INT16): inputs are quantised to +-kActivationLimit, weights to at
@@ -331,14 +309,13 @@ public:
     }
 
     // PRECISION_INT16, 3x3: the input quantised with one scale per tensor and forward pass, from
-    // its largest magnitude, into the padded planes of pairs; the kernel's float outputs copied
-    // back as the FP32 direct path's.
+    // its largest magnitude, into the padded planes of pairs; the kernel writes the float output
+    // planes as the FP32 direct path's.
     void forwardInt16(const Mat& src, const Mat* skip, Mat& dst, std::vector<Mat>& internals)
     {
         const int H = src.size[2], W = src.size[3], d = dilation;
         const Geometry g = geometry(H, W, int16Kernel.tileSize);
         uint32_t* planes = reinterpret_cast<uint32_t*>(internals[0].ptr<float>());
-        float* flat = internals[1].ptr<float>();
         for (int n = 0; n < src.size[0]; n++)
         {
             const float* in = src.ptr<float>(n);
@@ -381,13 +358,16 @@ public:
             p.scale = scaleNow.data();
             p.bias = bias.data();
             p.cout = cout;
-            p.output = flat;
-            p.outStride = g.outStride;
+            p.output = dst.ptr<float>(n);
+            p.outStride = size_t(H) * W;
             p.activation = activation;
+            p.residual = skip ? skip->ptr<float>(n) : nullptr;
+            p.outWidth = W;
+            p.rowLen = g.wp;
+            p.outRows = H;
             const int tiles = int(g.outStride / int16Kernel.tileSize);
             parallel_for_(Range(0, tiles), [&](const Range& r) { int16Kernel.run3(p, r.start, r.end); },
                           std::min(double(tiles), 8.0 * std::max(1, getNumThreads())));
-            copyOut(flat, g.outStride, g.wp, H, W, dst.ptr<float>(n), skip ? skip->ptr<float>(n) : nullptr);
         }
     }
 
@@ -575,7 +555,7 @@ private:
     struct Geometry
     {
         int wp;              // padded row length, W + 2d
-        size_t outStride;    // H * wp positions, rounded up to whole tiles
+        size_t outStride;    // H * wp positions, rounded up to whole tiles (the tiles the kernel runs)
         size_t planeStride;  // padded plane, plus what the last tile's loads read beyond it
     };
 
@@ -592,7 +572,7 @@ private:
     {
         int wp;              // phase row length, Wo + 1
         size_t phaseStride;  // one phase plane, (Ho + 1) rows, plus what the last tile's loads read beyond it
-        size_t outStride;    // Ho * wp positions, rounded up to whole tiles
+        size_t outStride;    // Ho * wp positions, rounded up to whole tiles (the tiles the kernel runs)
     };
 
     Stride2Geometry stride2Geometry(int H, int W) const

@@ -44,8 +44,8 @@ void runTiles(const Problem& p, int tileBegin, int tileEnd)
                         acc[i] += wk * x[i];
                 }
             }
-            float* out = p.output + size_t(o) * p.outStride + q;
-            const float* res = p.residual ? p.residual + size_t(o) * p.outStride + q : nullptr;
+            float* out = p.output + size_t(o) * p.outStride;
+            const float* res = p.residual ? p.residual + size_t(o) * p.outStride : nullptr;
             for (int i = 0; i < kTile; i++)
             {
                 float v = acc[i];
@@ -53,7 +53,9 @@ void runTiles(const Problem& p, int tileBegin, int tileEnd)
                     v = std::max(v, 0.f);
                 if (p.activation == ACT_RELU6)
                     v = std::min(v, 6.f);
-                out[i] = res ? v + res[i] : v;
+                const long k = p.outWidth ? outputIndex(int(q) + i, p.outWidth, p.rowLen, p.outRows) : long(q) + i;
+                if (k >= 0)
+                    out[k] = res ? v + res[k] : v;
             }
         }
     }
