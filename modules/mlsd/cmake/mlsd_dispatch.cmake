@@ -6,7 +6,7 @@
 #
 # <file> is relative to src/ without ".simd.hpp" (e.g. layers/fast_convolution); <cpp> is the
 # source that includes it for the baseline and picks a build at run time. For each mode
-# the compiler accepts (x86-64: SSE4_1, AVX2, AVX512_SKX; other processors have none here, their
+# the compiler accepts (x86-64: SSE4_1, AVX2, AVX512_SKX, AVX512_ICL; other processors have none here, their
 # baseline is the build: NEON on aarch64) it writes <build>/<file>.<mode>.cpp including the
 # .simd.hpp, compiled with that mode's flags and with CV_CPU_DISPATCH_MODE set, and it writes
 # <build>/<file>.simd_declarations.hpp, which the dispatcher includes to declare each mode's

@@ -2,14 +2,17 @@
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 
 // The fast convolution layer: a cv::dnn custom layer for the network's dense stride-1
-// convolutions, 3x3 (plain and dilated) and 1x1, with their ReLU / ReLU6 and a residual Add
-// fused. The 3x3 ones are ~80% of M-LSD's operations, and OpenCV 4.6's convolution (Debian's
+// convolutions, 3x3 (plain and dilated) and 1x1, and its stride-2 3x3 stem, with their ReLU /
+// ReLU6 and a residual Add fused. The 3x3 ones are ~80% of M-LSD's operations, and OpenCV 4.6's convolution (Debian's
 // build dispatches it up to AVX2, without Winograd) runs them far below the FMA peak
 // (doc/performance.md has the figures). The layer lays the data out for its kernel (the node's
 // mlsd_kernel, fast_convolution_kernels.cpp) and splits the work across threads:
 //  - a register-blocked direct kernel (fast_convolution.simd.hpp), which also runs the 1x1 ones;
 //  - Winograd F(4x4, 3x3) for the 3x3 layers where it pays (useWinograd), its products run as
-//    GEMMs by the 1x1 kernel.
+//    GEMMs by the 1x1 kernel;
+//  - the stem (stride 2) through the direct kernel on the input's 4 phases (forwardStride2);
+//  - with PRECISION_INT16, the stride-1 3x3 layers on 16-bit integers (forwardInt16,
+//    fast_convolution_int16.simd.hpp).
 // The graph side, which nodes become this layer's op type, is graph/speed_rewrites.cpp.
 
 #include "../precomp.hpp"
