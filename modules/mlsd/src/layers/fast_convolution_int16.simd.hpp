@@ -193,10 +193,11 @@ float absMax(const float* x, size_t n)
 {
     __m512 m = _mm512_setzero_ps();
     size_t i = 0;
+    // max(a, b) returns b where either is NaN: a NaN input, as a, never replaces the maximum.
     for (; i + VEC <= n; i += VEC)
-        m = _mm512_max_ps(m, _mm512_abs_ps(_mm512_loadu_ps(x + i)));
+        m = _mm512_max_ps(_mm512_abs_ps(_mm512_loadu_ps(x + i)), m);
     if (i < n)
-        m = _mm512_max_ps(m, _mm512_abs_ps(_mm512_maskz_loadu_ps(__mmask16((1u << (n - i)) - 1), x + i)));
+        m = _mm512_max_ps(_mm512_abs_ps(_mm512_maskz_loadu_ps(__mmask16((1u << (n - i)) - 1), x + i)), m);
     // Not _mm512_reduce_max_ps: GCC 12's version warns of an uninitialised register.
     float lanes[VEC];
     _mm512_storeu_ps(lanes, m);

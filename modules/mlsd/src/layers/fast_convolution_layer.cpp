@@ -3,9 +3,9 @@
 
 // The fast convolution layer: a cv::dnn custom layer for the network's dense stride-1
 // convolutions, 3x3 (plain and dilated) and 1x1, and its stride-2 3x3 stem, with their ReLU /
-// ReLU6 and a residual Add fused. The 3x3 ones are ~80% of M-LSD's operations, and OpenCV 4.6's convolution (Debian's
-// build dispatches it up to AVX2, without Winograd) runs them far below the FMA peak
-// (doc/performance.md has the figures). The layer lays the data out for its kernel (the node's
+// ReLU6 and a residual Add fused. The 3x3 ones are ~80% of M-LSD's operations, and OpenCV 4.6's
+// convolution (Debian's build dispatches it up to AVX2, without Winograd) runs them far below
+// the FMA peak (doc/performance.md has the figures). The layer lays the data out for its kernel (the node's
 // mlsd_kernel, fast_convolution_kernels.cpp) and splits the work across threads:
 //  - a register-blocked direct kernel (fast_convolution.simd.hpp), which also runs the 1x1 ones;
 //  - Winograd F(4x4, 3x3) for the 3x3 layers where it pays (useWinograd), its products run as
@@ -143,7 +143,7 @@ public:
         }
         if (int16)
         {
-            // Quads of u8 are 4 bytes a position, as floats: the planes fit a float buffer.
+            // A pair of s16 is 4 bytes a position, as a float: the planes fit a float buffer.
             const Geometry g = geometry(inputs[0][2], inputs[0][3], int16Kernel.tileSize);
             internals.assign(1, dnn::MatShape{1, int(size_t(pairs) * g.planeStride)});
             return false;
