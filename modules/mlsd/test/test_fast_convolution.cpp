@@ -165,7 +165,7 @@ TEST_P(Mlsd_FastConvolution, int16_matches_its_quantisation_and_cv_dnn)
     const int limit = 8191, n = c.cin * 9, H = c.h, W = c.w, d = c.dilation;
     const std::vector<float> w = initializer(stock, "w"), b = initializer(stock, "b");
     double lo = 0, hi = 0;
-    minMaxIdx(input.reshape(1, 1), &lo, &hi);
+    cv::minMaxIdx(input.reshape(1, 1), &lo, &hi);
     const float sx = float(std::max(-lo, hi) / limit), inv = 1.f / sx;
     std::vector<int> xq(input.total());
     for (size_t i = 0; i < xq.size(); i++)

@@ -244,16 +244,21 @@ TEST(Mlsd_Params, a_precision_that_cannot_run_is_refused)
     const std::string model = findModel("mlsd_320x320_tiny.onnx");
     Params bad;
     bad.precision = 7;
-    EXPECT_EQ(errorCode([&] { cv::mlsd::createLineSegmentDetector(model, bad); }), Error::StsOutOfRange);
+    // Each code taken outside EXPECT_EQ: OpenCV's bundled GoogleTest evaluates its arguments
+    // where C++17 allows no lambda.
+    const int code1 = errorCode([&] { cv::mlsd::createLineSegmentDetector(model, bad); });
+    EXPECT_EQ(code1, Error::StsOutOfRange);
     Params stock;
     stock.fastConvolution = false;
     stock.precision = cv::mlsd::LineSegmentDetector::PRECISION_INT16;
-    EXPECT_EQ(errorCode([&] { cv::mlsd::createLineSegmentDetector(model, stock); }), Error::StsNotImplemented);
+    const int code2 = errorCode([&] { cv::mlsd::createLineSegmentDetector(model, stock); });
+    EXPECT_EQ(code2, Error::StsNotImplemented);
     Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(model);
     Mat img = imread(findDataFile("images/building.jpg"));
     std::vector<Vec4f> before, after;
     lsd->detect(img, before);
-    EXPECT_EQ(errorCode([&] { lsd->setParams(bad); }), Error::StsOutOfRange);
+    const int code3 = errorCode([&] { lsd->setParams(bad); });
+    EXPECT_EQ(code3, Error::StsOutOfRange);
     Params int16;
     int16.precision = cv::mlsd::LineSegmentDetector::PRECISION_INT16;
     if (cv::mlsd::detail::int16Available())
@@ -265,7 +270,10 @@ TEST(Mlsd_Params, a_precision_that_cannot_run_is_refused)
         lsd->setParams(Params());
     }
     else
-        EXPECT_EQ(errorCode([&] { lsd->setParams(int16); }), Error::StsNotImplemented);
+    {
+        const int code4 = errorCode([&] { lsd->setParams(int16); });
+        EXPECT_EQ(code4, Error::StsNotImplemented);
+    }
     lsd->detect(img, after);
     EXPECT_EQ(before, after);
 }
