@@ -12,9 +12,10 @@
 //     go to the module's fast convolution layer (layers/fast_convolution_layer.cpp), with a
 //     following Relu / Clip(0, 6) and a residual Add fused into them; with PRECISION_INT16 the
 //     stride-1 3x3 ones run on 16-bit integers. The stem (4 -> 32 channels, stride 2) routed:
-//     0.58 ms against 1.07 in cv::dnn 4.6 (320 tiny, 2 threads, 3 rounds alternated). The whole network against that version's stock layers
-//     (scripts/speed_compare.sh --versions): 2.7-3.7x faster on 4.6, 1.4-3.1x on 4.10, and every
-//     layer shape faster on 4.6. On 4.10 stock is ahead in cv::dnn's per-layer profile for the
+//     0.58 ms against 1.07 in cv::dnn 4.6 (320 tiny, 2 threads, 3 rounds alternated). The whole
+//     network against that version's stock layers (scripts/speed_compare.sh --versions, before
+//     the stem was routed): 2.7-3.7x faster on 4.6, 1.4-3.1x on 4.10, and every layer shape
+//     faster on 4.6. On 4.10 stock is ahead in cv::dnn's per-layer profile for the
 //     3x3 128->128 layers at 40x40 and 80x80 (0.81-0.94; its Winograd F(6x6, 3x3)), but leaving
 //     those to it gains nothing on the whole network (320 tiny, 4 rounds alternated: 16.1 ms
 //     against 15.9 routed), so every such layer is routed on both versions.

@@ -61,6 +61,14 @@ inline long outputIndex(int q, int outWidth, int rowLen, int outRows)
     return y < outRows && x < outWidth ? long(y) * outWidth + x : -1;
 }
 
+//! Where the @p vec positions from @p q go when they lie within one output row, -1 when they
+//! straddle padding columns or the end (the kernel then stores them lane by lane).
+inline long vectorOutputIndex(int q, int vec, int outWidth, int rowLen, int outRows)
+{
+    const long first = outputIndex(q, outWidth, rowLen, outRows);
+    return first >= 0 && outputIndex(q + vec - 1, outWidth, rowLen, outRows) == first + vec - 1 ? first : -1;
+}
+
 // Output tile side of the Winograd convolution, F(kWinogradM x kWinogradM, 3x3).
 const int kWinogradM = 4;
 

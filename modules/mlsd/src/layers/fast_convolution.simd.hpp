@@ -116,12 +116,7 @@ void runTiles(const Problem& p, int tileBegin, int tileEnd)
             for (int n = 0; n < NR; n++)
             {
                 const int q0 = int(q) + n * VEC;
-                at[n] = q0;
-                if (p.outWidth)
-                {
-                    const long first = outputIndex(q0, p.outWidth, p.rowLen, p.outRows);
-                    at[n] = first >= 0 && outputIndex(q0 + VEC - 1, p.outWidth, p.rowLen, p.outRows) == first + VEC - 1 ? first : -1;
-                }
+                at[n] = p.outWidth ? vectorOutputIndex(q0, VEC, p.outWidth, p.rowLen, p.outRows) : q0;
             }
             for (int m = 0; m < MR && b * MR + m < p.cout; m++)
             {

@@ -131,11 +131,7 @@ void run3(const Int16Problem& p, int tileBegin, int tileEnd)
             }
             long at[NR];
             for (int n = 0; n < NR; n++)
-            {
-                const int q0 = int(q) + n * VEC;
-                const long first = outputIndex(q0, p.outWidth, p.rowLen, p.outRows);
-                at[n] = first >= 0 && outputIndex(q0 + VEC - 1, p.outWidth, p.rowLen, p.outRows) == first + VEC - 1 ? first : -1;
-            }
+                at[n] = vectorOutputIndex(int(q) + n * VEC, VEC, p.outWidth, p.rowLen, p.outRows);
             MLSD_INT16_ROWS(MLSD_INT16_STORE)
         }
     }
