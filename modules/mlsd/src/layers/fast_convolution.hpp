@@ -61,6 +61,19 @@ inline long outputIndex(int q, int outWidth, int rowLen, int outRows)
     return y < outRows && x < outWidth ? long(y) * outWidth + x : -1;
 }
 
+//! Stores the @p count values of the positions from @p q one by one where outputIndex() places
+//! them (plus the residual, when there is one): a vector straddling padding columns or the end.
+inline void storeLanes(const float* lanes, int count, int q, float* out, const float* residual, int outWidth, int rowLen,
+                       int outRows)
+{
+    for (int i = 0; i < count; i++)
+    {
+        const long k = outputIndex(q + i, outWidth, rowLen, outRows);
+        if (k >= 0)
+            out[k] = residual ? lanes[i] + residual[k] : lanes[i];
+    }
+}
+
 //! Where the @p vec positions from @p q go when they lie within one output row, -1 when they
 //! straddle padding columns or the end (the kernel then stores them lane by lane).
 inline long vectorOutputIndex(int q, int vec, int outWidth, int rowLen, int outRows)

@@ -134,12 +134,7 @@ void runTiles(const Problem& p, int tileBegin, int tileEnd)
                     }
                     float lanes[VEC];
                     v_store(lanes, v);
-                    for (int i = 0; i < VEC; i++)
-                    {
-                        const long k = outputIndex(int(q) + n * VEC + i, p.outWidth, p.rowLen, p.outRows);
-                        if (k >= 0)
-                            out[k] = res ? lanes[i] + res[k] : lanes[i];
-                    }
+                    storeLanes(lanes, VEC, int(q) + n * VEC, out, res, p.outWidth, p.rowLen, p.outRows);
                 }
             }
         }

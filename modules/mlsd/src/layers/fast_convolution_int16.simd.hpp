@@ -73,12 +73,7 @@ inline void storeRow(const Int16Problem& p, int o, int q, const long* at, __m512
         }
         float lanes[VEC];
         _mm512_storeu_ps(lanes, v);
-        for (int i = 0; i < VEC; i++)
-        {
-            const long k = outputIndex(q + n * VEC + i, p.outWidth, p.rowLen, p.outRows);
-            if (k >= 0)
-                out[k] = res ? lanes[i] + res[k] : lanes[i];
-        }
+        storeLanes(lanes, VEC, q + n * VEC, out, res, p.outWidth, p.rowLen, p.outRows);
     }
 }
 
