@@ -36,9 +36,11 @@ t0=$(date +%s)
 
 # 1. The cross toolchain and the emulator.
 install_missing_packages cross_arm64 g++-aarch64-linux-gnu qemu-user cmake
-dpkg --print-foreign-architectures | grep -qx arm64 || $sudo dpkg --add-architecture arm64
+# grep -q reads a process substitution, not a pipe: it stops at the first match, and under
+# pipefail the writer's SIGPIPE would fail the check.
+grep -qx arm64 < <(dpkg --print-foreign-architectures) || $sudo dpkg --add-architecture arm64
 # Newly added, arm64 has no package lists yet.
-ls /var/lib/apt/lists/ | grep -q "_binary-arm64_Packages" || $sudo apt-get update -qq
+grep -q "_binary-arm64_Packages" < <(ls /var/lib/apt/lists/) || $sudo apt-get update -qq
 
 # 2. The sysroot: the run-time closure of what the module links (arm64 packages only; the
 # architecture-independent ones are data, fonts and maintainer tools), without the packages that
@@ -104,7 +106,7 @@ cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release \
 grep "mlsd: layers" "$build.cmake.log" | sed 's/^-- /cross_arm64: /'
 cmake --build "$build" -j "$jobs" --target mlsd opencv_test_mlsd mlsd_detect mlsd_scan mlsd_eval >"$build.build.log" 2>&1 ||
   { grep -E "error|Error" "$build.build.log" | head -30; exit 1; }
-file "$build/modules/mlsd/test/opencv_test_mlsd" | grep -q "ARM aarch64" ||
+grep -q "ARM aarch64" < <(file "$build/modules/mlsd/test/opencv_test_mlsd") ||
   { echo "cross_arm64: opencv_test_mlsd is not an aarch64 program" >&2; exit 1; }
 echo "cross_arm64: built in $(( $(date +%s) - t0 )) s"
 

@@ -39,7 +39,9 @@ install_missing_packages opencv_build "${pkgs[@]}"
 
 # 1. The source: Debian's package, patched as Debian builds it.
 if [ ! -f "$src/.complete" ]; then
-  if ! apt-cache showsrc opencv 2>/dev/null | grep -qx "Version: $deb_version"; then
+  # grep -q reads from a process substitution here and below, not a pipe: it stops at the first
+  # match, and under pipefail the writer's SIGPIPE would fail the check (seen in CI for ldd).
+  if ! grep -qx "Version: $deb_version" < <(apt-cache showsrc opencv 2>/dev/null); then
     if ! grep -rqs "Suites: $suite\$" /etc/apt/sources.list.d/*.sources; then
       printf 'Types: deb-src\nURIs: http://deb.debian.org/debian\nSuites: %s\nComponents: main\nSigned-By: /usr/share/keyrings/debian-archive-keyring.gpg\n' "$suite" |
         $sudo tee /etc/apt/sources.list.d/mlsd-$suite-src.sources >/dev/null
@@ -109,7 +111,7 @@ cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release -DOpenCV_DIR="$ocv_dir" 
   -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DMLSD_MODELS_DIR="$models" >"$build.cmake.log" 2>&1 ||
   { tail -30 "$build.cmake.log"; exit 1; }
 cmake --build "$build" -j "$jobs" >"$build.build.log" 2>&1 || { grep -E "error|Error" "$build.build.log" | head -30; exit 1; }
-ldd "$build/samples/mlsd_detect" | grep -q "$prefix/lib.*/libopencv_core" ||
+grep -q "$prefix/lib.*/libopencv_core" < <(ldd "$build/samples/mlsd_detect") ||
   { echo "opencv_build: build-$version/samples/mlsd_detect does not load OpenCV $upstream" >&2; exit 1; }
 echo "opencv_build: module built against OpenCV $upstream in build-$version ($(( $(date +%s) - t0 )) s)"
 
