@@ -184,14 +184,8 @@ public:
         fast_convolution::Problem p = problem();
         p.input = padded;
         p.planeStride = g.planeStride;
-        for (int ky = 0; ky < 3; ky++)
-            for (int kx = 0; kx < 3; kx++)
-                p.offsets[ky * 3 + kx] = (ky * g.wp + kx) * d;
-        // The kernel writes the H x W output planes (and adds the residual) itself.
-        p.outStride = size_t(H) * W;
-        p.outWidth = W;
-        p.rowLen = g.wp;
-        p.outRows = H;
+        setTapOffsets(p.offsets, g.wp, d);
+        setOutputPlanes(p, H, W, g.wp);
 
         for (int n = 0; n < src.size[0]; n++)
         {
@@ -234,10 +228,7 @@ public:
         for (int ky = 0; ky < 3; ky++)
             for (int kx = 0; kx < 3; kx++)
                 p.offsets[ky * 3 + kx] = int(((ky % 2) * 2 + kx % 2) * g.phaseStride) + (ky / 2) * g.wp + kx / 2;
-        p.outStride = size_t(Ho) * Wo;
-        p.outWidth = Wo;
-        p.rowLen = g.wp;
-        p.outRows = Ho;
+        setOutputPlanes(p, Ho, Wo, g.wp);
         for (int n = 0; n < src.size[0]; n++)
         {
             const float* in = src.ptr<float>(n);
@@ -354,20 +345,15 @@ public:
             p.input = planes;
             p.planeStride = g.planeStride;
             p.pairs = pairs;
-            for (int ky = 0; ky < 3; ky++)
-                for (int kx = 0; kx < 3; kx++)
-                    p.offsets[ky * 3 + kx] = (ky * g.wp + kx) * d;
+            setTapOffsets(p.offsets, g.wp, d);
             p.weights = packed16.data();
             p.scale = scaleNow.data();
             p.bias = bias.data();
             p.cout = cout;
             p.output = dst.ptr<float>(n);
-            p.outStride = size_t(H) * W;
             p.activation = activation;
             p.residual = skip ? skip->ptr<float>(n) : nullptr;
-            p.outWidth = W;
-            p.rowLen = g.wp;
-            p.outRows = H;
+            setOutputPlanes(p, H, W, g.wp);
             const int tiles = int(g.outStride / int16Kernel.tileSize);
             parallel_for_(Range(0, tiles), [&](const Range& r) { int16Kernel.run3(p, r.start, r.end); },
                           std::min(double(tiles), 8.0 * std::max(1, getNumThreads())));
@@ -538,6 +524,26 @@ public:
         p.cout = cout;
         p.activation = activation;
         return p;
+    }
+
+    // The taps of a stride-1 3x3 convolution with dilation d on padded rows of wp: one constant
+    // offset each (fast_convolution.simd.hpp, "the trick").
+    static void setTapOffsets(int* offsets, int wp, int d)
+    {
+        for (int ky = 0; ky < 3; ky++)
+            for (int kx = 0; kx < 3; kx++)
+                offsets[ky * 3 + kx] = (ky * wp + kx) * d;
+    }
+
+    // The kernel (Problem or Int16Problem) writes rows x width output planes (and adds the
+    // residual) itself, from its flattened grid of rows of rowLen positions.
+    template <class KernelProblem>
+    static void setOutputPlanes(KernelProblem& p, int rows, int width, int rowLen)
+    {
+        p.outStride = size_t(rows) * width;
+        p.outWidth = width;
+        p.rowLen = rowLen;
+        p.outRows = rows;
     }
 
     static void runParallel(const fast_convolution::Problem& p, int tiles, void (*run)(const fast_convolution::Problem&, int, int))
