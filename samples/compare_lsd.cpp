@@ -1,7 +1,7 @@
 // compare_lsd: M-LSD models next to classical LSD (and FLD when OpenCV has ximgproc).
 //
 //   compare_lsd --models M1.onnx[,M2.onnx...] --input IMG_OR_DIR --output DIR [--runs N]
-//               [--panel-height H] [--ext png|jpg]
+//               [--panel-height H] [--ext png|jpg] [--official]
 //
 // For every image (one at a time, so a folder of hundreds is fine) it runs each method N times
 // (each once untimed before the first image), writes DIR/<image>_compare.png (a labelled panel
@@ -33,12 +33,14 @@ using sample::die;
 
 const char* kUsage =
     "usage: compare_lsd --models M1.onnx[,M2.onnx...] --input IMG_OR_DIR --output DIR [--runs N] [--panel-height H] [--ext png|jpg]\n"
+    "                   [--official]\n"
     "  --models   comma-separated M-LSD ONNX models\n"
     "  --input    an image, or a folder of images (jpg, jpeg, png, bmp, tif, tiff)\n"
     "  --output   folder for <image>_compare.png and summary.md (created if missing)\n"
     "  --runs N   time each method N times per image (after one untimed run), report the median (default 3)\n"
     "  --panel-height H   height of each method's panel (default 360)\n"
-    "  --ext png|jpg      format of the comparison images (default png)\n";
+    "  --ext png|jpg      format of the comparison images (default png)\n"
+    "  --official         also each model with Params::official() (the official pipeline's output), before its default\n";
 
 int kPanelHeight = 360;  // each method's panel, the image scaled to this height (--panel-height)
 
@@ -130,6 +132,7 @@ int main(int argc, char** argv)
     sample::toolName() = "compare_lsd";
     std::string models, input, output;
     int runs = 3;
+    bool official = false;
     std::string ext = "png";
     sample::Args args(argc, argv);
     while (args.next())
@@ -141,6 +144,7 @@ int main(int argc, char** argv)
         else if (a == "--runs") runs = int(args.number());
         else if (a == "--panel-height") kPanelHeight = int(args.number());
         else if (a == "--ext") ext = args.value();
+        else if (a == "--official") official = true;
         else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
         else die("unknown argument '" + a + "' (see --help)", 2);
     }
@@ -164,8 +168,15 @@ int main(int argc, char** argv)
         for (const std::string& m : split(models, ','))
         {
             cv::Ptr<cv::mlsd::LineSegmentDetector> d = cv::mlsd::createLineSegmentDetector(m);
-            methods.push_back(Method("M-LSD " + d->getModelVariant() + " " + std::to_string(d->getInputSize().width),
-                               [d](const cv::Mat& bgr, const cv::Mat&, std::vector<cv::Vec4f>& l) { d->detect(bgr, l); }));
+            const std::string name = "M-LSD " + d->getModelVariant() + " " + std::to_string(d->getInputSize().width);
+            if (official)
+            {
+                cv::Ptr<cv::mlsd::LineSegmentDetector> o =
+                    cv::mlsd::createLineSegmentDetector(m, cv::mlsd::LineSegmentDetector::Params::official());
+                methods.push_back(Method(name + " official",
+                                   [o](const cv::Mat& bgr, const cv::Mat&, std::vector<cv::Vec4f>& l) { o->detect(bgr, l); }));
+            }
+            methods.push_back(Method(name, [d](const cv::Mat& bgr, const cv::Mat&, std::vector<cv::Vec4f>& l) { d->detect(bgr, l); }));
         }
         if (methods.empty())
             die("--models names no model");

@@ -2,7 +2,7 @@
 // with an M-LSD model.
 //
 //   mlsd_detect --model M.onnx [--input IMG] [--output out.png] [--json out.json] [--line-map map.png]
-//               [--squares] [--top-squares N] [--preset controlnet] [--score 0.1] [--length-map 20]
+//               [--squares] [--top-squares N] [--preset official|controlnet] [--score 0.1] [--length-map 10]
 //               [--topk 200] [--no-clip] [--size S] [--aspect] [--repeat N] [--threads T] [--kernel K]
 //               [--precision fp32|int16]
 //   mlsd_detect --model M.onnx --input DIR --output DIR [--jobs N] [--shard i/n]
@@ -34,7 +34,7 @@ const char* kDefaultImage = "/usr/share/doc/opencv-doc/examples/data/building.jp
 
 const char* kUsage =
     "usage: mlsd_detect --model M.onnx [--input IMG] [--output out.png] [--json out.json] [--line-map map.png]\n"
-    "                   [--squares] [--top-squares N] [--preset controlnet] [--score S] [--length-map L]\n"
+    "                   [--squares] [--top-squares N] [--preset official|controlnet] [--score S] [--length-map L]\n"
     "                   [--topk K] [--no-clip] [--size S] [--aspect] [--repeat N] [--threads T] [--kernel K]\n"
     "                   [--precision fp32|int16]\n"
     "       mlsd_detect --model M.onnx --input DIR --output DIR [--jobs N] [--shard i/n]\n"
@@ -47,18 +47,21 @@ const char* kUsage =
     "  --line-map P  write the ControlNet-style line map: white 1-px segments on black, the image's size\n"
     "  --squares     the official box mode (pred_squares): draw the best square, list all in the JSON\n"
     "  --top-squares N  draw the N best squares (implies --squares)\n"
-    "  --preset controlnet  ControlNet's annotator settings: score 0.1, length 0.1, top-K 200, 512x512\n"
-    "                input, unclipped; with --aspect its sizing (short side 512, sides multiples of 64)\n"
+    "  --preset P    official: the official pipeline's output exactly (Params::official(): length > 20\n"
+    "                map px, no validation, no merging, unclipped); controlnet: ControlNet's annotator\n"
+    "                settings on it (score 0.1, length 0.1, top-K 200, 512x512 input), with --aspect its\n"
+    "                sizing (short side 512, sides multiples of 64). Default: the drop-in decode (the\n"
+    "                official segments validated against the image, one per line, clipped)\n"
     "  --score S     keep centres whose score is > S (default 0.10)\n"
     "  --length-map L  keep segments longer than L output-map pixels, the official pipeline's unit\n"
-    "                (default 20; that is 2*L pixels of the network input)\n"
+    "                (default 10, official 20; that is 2*L pixels of the network input)\n"
     "  --topk K      consider the K best centres (default 200)\n"
     "  --no-clip     keep segments exactly as the official pipeline returns them, unclipped\n"
     "  --size S      run the network at S x S (multiple of 32) instead of the model's size\n"
     "  --aspect      run at the image's aspect ratio (longer side kept) instead of stretching\n"
     "  --repeat N    time N detect() calls after 3 warm-ups; prints 'median_ms: <v>' last\n"
     "  --threads T   cv::setNumThreads(T) before detecting (folder mode with --jobs > 1: default 1)\n"
-    "  --precision P fp32 (default) or int16 (Params::precision: the 3x3 convolutions on 8-bit data,\n"
+    "  --precision P fp32 (default) or int16 (Params::precision: the 3x3 convolutions on 16-bit integers,\n"
     "                lossy, needs AVX-512 VNNI; doc/performance.md has its speed and accuracy)\n"
     "  --kernel K    the fast convolution's kernel (Params::fastConvolutionKernel): auto (default), stock\n"
     "                (cv::dnn's own layers), or one this build and CPU have:";  // the list follows, at run time
@@ -151,8 +154,10 @@ int main(int argc, char** argv)
     bool controlNetSize = false;
     if (preset == "controlnet")
         params = cv::mlsd::LineSegmentDetector::Params::forControlNet();
+    else if (preset == "official")
+        params = cv::mlsd::LineSegmentDetector::Params::official();
     else if (!preset.empty())
-        die("unknown preset '" + preset + "' (known: controlnet)", 2);
+        die("unknown preset '" + preset + "' (known: official, controlnet)", 2);
     if (kernel == "stock")
         params.fastConvolution = false;
     else if (!kernel.empty())

@@ -2,11 +2,13 @@
 // dataset in L-CNN's valid.json form.
 //
 //   mlsd_eval --gt valid.json --images DIR
-//             (--model M.onnx [--preset display|eval] [--topk K] [--score S] [--length-map L] [--clip]
+//             (--model M.onnx [--preset default|official|eval] [--topk K] [--score S] [--length-map L] [--clip]
 //              | --predictions P.json | --method lsd|fld)
 //             [--predictions-out P.json]
 //
-// Progress goes to stderr. The last two lines of stdout are
+// Progress goes to stderr. Stdout ends with
+//   operating point (sAP10 rule): P <v> R <v> F <v>
+//   near duplicates: <n> of <m> (<v>%)
 //   FH-tol: <v>
 //   sAP5: <v> sAP10: <v> sAP15: <v>
 // (percent, one decimal). Exit 0 on success; non-zero and a one-line message on bad input.
@@ -38,18 +40,26 @@ using sample::jsonString;
 
 const char* kUsage =
     "usage: mlsd_eval --gt valid.json --images DIR\n"
-    "                 (--model M.onnx [--preset display|eval] [--topk K] [--score S] [--length-map L] [--clip]\n"
-    "                  [--merge D] [--refine] [--aspect] [--size S] [--precision fp32|int16]\n"
+    "                 (--model M.onnx [--preset default|official|eval] [--topk K] [--score S] [--length-map L]\n"
+    "                  [--clip on|off] [--validate on|off] [--fit on|off] [--validation-angle A] [--nfa T]\n"
+    "                  [--merge D] [--merge-angle A] [--merge-overlap F] [--refine] [--aspect] [--size S]\n"
+    "                  [--precision fp32|int16]\n"
     "                  | --predictions P.json | --method lsd|fld) [--predictions-out P.json]\n"
     "  --gt J            ground truth, L-CNN's valid.json: [{\"filename\", \"width\", \"height\", \"lines\": [[x1,y1,x2,y2],...]}]\n"
     "  --images DIR      folder holding the images named in the ground truth\n"
     "  --model M         evaluate an M-LSD model through cv::mlsd::LineSegmentDetector\n"
-    "  --preset P        display (default: top-K 200, score > 0.10, length > 20 map px, the official\n"
-    "                    pipeline's display settings) or eval (top-K 1000, score > 0, no length\n"
-    "                    threshold: the settings that reproduce the paper's sAP)\n"
+    "  --preset P        default (the detector's defaults: the official segments, validated, merged,\n"
+    "                    clipped), official (or display: Params::official(), the official pipeline's\n"
+    "                    display settings: top-K 200, score > 0.10, length > 20 map px) or eval\n"
+    "                    (Params::forEvaluation(): top-K 1000, score > 0, no length threshold: the\n"
+    "                    settings that reproduce the paper's sAP)\n"
     "  --topk/--score/--length-map  override the preset (length in output-map px, as mlsd_detect)\n"
-    "  --clip            clip segments to the image (default off: the official raw output)\n"
-    "  --merge D         drop near-duplicates: both end points within D network-input px of a better segment\n"
+    "  --clip on|off     clip segments to the image (Params::clipToImage; default: the preset's)\n"
+    "  --validate on|off validation against the image (Params::validateSegments; default: the preset's)\n"
+    "  --fit on|off      move segments onto the edges their pixels fit (Params::fitToImage; default: the preset's)\n"
+    "  --validation-angle A, --nfa T   Params::validationAngle (degrees), Params::nfaThreshold\n"
+    "  --merge D         merging of near duplicates at D network-input px (Params::mergeDistance, 0: off;\n"
+    "                    default: the preset's); --merge-angle A (degrees), --merge-overlap F likewise\n"
     "  --refine          average end points over the centre's 3x3 neighbours (Params::refineEndpoints)\n"
     "  --aspect          run at the image's aspect ratio (Params::keepAspectRatio)\n"
     "  --size S          run the network at S x S instead of the model's size (Params::inputSize)\n"
@@ -57,7 +67,19 @@ const char* kUsage =
     "  --predictions P   evaluate saved predictions: [{\"filename\", \"lines\": [...], \"scores\": [...]}]\n"
     "  --method lsd|fld  evaluate cv::createLineSegmentDetector (ranked by NFA, LSD_REFINE_ADV) or\n"
     "                    cv::ximgproc::createFastLineDetector (ranked by length)\n"
-    "  --predictions-out P   save the predictions evaluated, in the --predictions form\n";
+    "  --predictions-out P   save the predictions evaluated, in the --predictions form\n"
+    "Besides sAP and FH-tol it prints the operating point (precision, recall and F of all predictions at\n"
+    "the sAP^10 match rule, no score sweep) and the near-duplicate rate (cv::mlsd::countNearDuplicates:\n"
+    "3 degrees, 2 image px, 50% overlap).\n";
+
+// "on" / "off" (also 1 / 0) for a flag's value.
+bool onOff(const std::string& v, const std::string& flag)
+{
+    if (v == "on" || v == "1") return true;
+    if (v == "off" || v == "0") return false;
+    die(flag + " takes on or off, got '" + v + "'", 2);
+    return false;
+}
 
 // cv::FileStorage reads JSON whose top level is an object; these files are arrays, so the text
 // is wrapped in {"root": ...} and read from memory.
@@ -111,12 +133,12 @@ struct Entry
 int main(int argc, char** argv)
 {
     sample::toolName() = "mlsd_eval";
-    std::string gtPath, imagesDir, model, predictionsIn, predictionsOut, method, preset = "display";
+    std::string gtPath, imagesDir, model, predictionsIn, predictionsOut, method, preset = "default";
     double topk = -1, score = -1, length = -1;
-    bool clip = false, refine = false, aspect = false;
-    std::string precision = "fp32";
+    bool refine = false, aspect = false;
+    std::string precision = "fp32", clip, validate, fit;
     int size = 0;
-    double merge = 0;
+    double merge = -1, mergeAngle = -1, mergeOverlap = -1, validationAngle = -1, nfa = -1e30;
     sample::Args args(argc, argv);
     while (args.next())
     {
@@ -128,8 +150,14 @@ int main(int argc, char** argv)
         else if (a == "--topk") topk = args.number();
         else if (a == "--score") score = args.number();
         else if (a == "--length-map") length = args.number();
-        else if (a == "--clip") clip = true;
+        else if (a == "--clip") clip = args.value();
+        else if (a == "--validate") validate = args.value();
+        else if (a == "--fit") fit = args.value();
+        else if (a == "--validation-angle") validationAngle = args.number();
+        else if (a == "--nfa") nfa = args.number();
         else if (a == "--merge") merge = args.number();
+        else if (a == "--merge-angle") mergeAngle = args.number();
+        else if (a == "--merge-overlap") mergeOverlap = args.number();
         else if (a == "--refine") refine = true;
         else if (a == "--aspect") aspect = true;
         else if (a == "--precision") precision = args.value();
@@ -146,8 +174,8 @@ int main(int argc, char** argv)
         die("give exactly one of --model, --predictions, --method (see --help)", 2);
     if ((!model.empty() || !method.empty()) && imagesDir.empty())
         die("--images is required with --model and --method", 2);
-    if (preset != "display" && preset != "eval")
-        die("--preset must be display or eval", 2);
+    if (preset != "default" && preset != "official" && preset != "display" && preset != "eval")
+        die("--preset must be default, official (display) or eval", 2);
     if (precision != "fp32" && precision != "int16")
         die("--precision must be fp32 or int16", 2);
     if (!method.empty() && method != "lsd" && method != "fld")
@@ -207,14 +235,19 @@ int main(int argc, char** argv)
 #endif
             if (!model.empty())
             {
-                cv::mlsd::LineSegmentDetector::Params p =
-                    preset == "eval" ? cv::mlsd::LineSegmentDetector::Params::forEvaluation()
-                                     : cv::mlsd::LineSegmentDetector::Params();
+                typedef cv::mlsd::LineSegmentDetector::Params Params;
+                Params p = preset == "eval" ? Params::forEvaluation() : preset == "default" ? Params() : Params::official();
                 if (topk >= 0) p.topK = int(topk);
                 if (score >= 0) p.scoreThreshold = float(score);
                 if (length >= 0) p.lengthThreshold = float(2.0 * length);
-                p.clipToImage = clip;
-                p.mergeDistance = float(merge);
+                if (!clip.empty()) p.clipToImage = onOff(clip, "--clip");
+                if (!validate.empty()) p.validateSegments = onOff(validate, "--validate");
+                if (!fit.empty()) p.fitToImage = onOff(fit, "--fit");
+                if (validationAngle >= 0) p.validationAngle = float(validationAngle);
+                if (nfa > -1e29) p.nfaThreshold = float(nfa);
+                if (merge >= 0) p.mergeDistance = float(merge);
+                if (mergeAngle >= 0) p.mergeAngle = float(mergeAngle);
+                if (mergeOverlap >= 0) p.mergeOverlap = float(mergeOverlap);
                 p.refineEndpoints = refine;
                 p.keepAspectRatio = aspect;
                 if (size > 0) p.inputSize = cv::Size(size, size);
@@ -307,18 +340,25 @@ int main(int argc, char** argv)
 
         cv::mlsd::StructuralAP sap;
         cv::mlsd::PixelFScore fh;
-        size_t predCount = 0, gtCount = 0;
+        size_t predCount = 0, gtCount = 0, duplicates = 0;
         for (const Entry& e : entries)
         {
             sap.add(e.pred, e.scores, e.gt, e.size);
             fh.add(e.pred, e.scores, e.gt, e.size);
             predCount += e.pred.size();
             gtCount += e.gt.size();
+            duplicates += size_t(cv::mlsd::countNearDuplicates(e.pred));
         }
+        std::vector<double> prec, rec;
+        sap.operatingPoint(prec, rec);
+        const double f10 = prec[1] + rec[1] > 0 ? 2 * prec[1] * rec[1] / (prec[1] + rec[1]) : 0.0;
         const std::vector<double> ap = sap.compute();
         float bestT = 0;
         const double f = fh.compute(&bestT);
         std::fprintf(stderr, "mlsd_eval: %zu images, %zu predictions, %zu ground-truth segments\n", entries.size(), predCount, gtCount);
+        std::printf("operating point (sAP10 rule): P %.1f R %.1f F %.1f\n", 100.0 * prec[1], 100.0 * rec[1], 100.0 * f10);
+        std::printf("near duplicates: %zu of %zu (%.1f%%)\n", duplicates, predCount,
+                    100.0 * double(duplicates) / double(std::max<size_t>(predCount, 1)));
         std::printf("FH-tol: %.1f (at score >= %.2f)\n", 100.0 * f, bestT);
         std::printf("sAP5: %.1f sAP10: %.1f sAP15: %.1f\n", 100.0 * ap[0], 100.0 * ap[1], 100.0 * ap[2]);
     }

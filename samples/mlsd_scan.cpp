@@ -3,13 +3,19 @@
 // a perspective warp.
 //
 //   mlsd_scan --model M.onnx --input IMG --output OUT.png [--size WxH] [--corners out.png] [--threads T]
+//             [--min-score S] [--min-area A] [--max-aspect R]
 //
-// Exit 0 with the rectified image written; 1 with a one-line message when no quadrilateral is
-// found or the input is bad; 2 for bad usage.
+// The box mode always ranks some square first when there is any; the scan takes it as a document
+// only when it clears three bars (score, share of the image, aspect ratio), and otherwise says
+// "no document" and writes nothing.
+//
+// Exit 0 with the rectified image written; 1 with a one-line message when no document is found
+// or the input is bad; 2 for bad usage.
 
 #include <opencv2/mlsd.hpp>
 #include "sample_utils.hpp"
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <cstdio>
 #include <iostream>
@@ -27,7 +33,10 @@ const char* kUsage =
     "  --output P    the rectified quadrilateral\n"
     "  --size WxH    output size (default: from the quadrilateral's side lengths)\n"
     "  --corners P   also write the photo with the quadrilateral drawn\n"
-    "  --threads T   cv::setNumThreads(T)\n";
+    "  --threads T   cv::setNumThreads(T)\n"
+    "  --min-score S    the best square is a document only when its score (the box mode's) is > S (default 0)\n"
+    "  --min-area A     ... when it covers at least A of the image's area (default 0.05)\n"
+    "  --max-aspect R   ... when its longer side is at most R times its shorter side (default 4)\n";
 
 double dist(cv::Point2f a, cv::Point2f b)
 {
@@ -66,6 +75,7 @@ int main(int argc, char** argv)
     std::string model, input, output, corners;
     cv::Size size;
     int threads = -1;
+    double minScore = 0.0, minArea = 0.05, maxAspect = 4.0;
     sample::Args args(argc, argv);
     while (args.next())
     {
@@ -75,6 +85,9 @@ int main(int argc, char** argv)
         else if (a == "--output") output = args.value();
         else if (a == "--corners") corners = args.value();
         else if (a == "--threads") threads = int(args.number());
+        else if (a == "--min-score") minScore = args.number();
+        else if (a == "--min-area") minArea = args.number();
+        else if (a == "--max-aspect") maxAspect = args.number();
         else if (a == "--size")
         {
             const std::string v = args.value();
@@ -89,6 +102,10 @@ int main(int argc, char** argv)
     }
     if (model.empty() || input.empty() || output.empty())
         die("--model, --input and --output are required (see --help)", 2);
+    if (!(minArea >= 0 && minArea <= 1))
+        die("--min-area must be in [0, 1]", 2);
+    if (!(maxAspect >= 1))
+        die("--max-aspect must be >= 1", 2);
 
     try
     {
@@ -102,6 +119,20 @@ int main(int argc, char** argv)
             die("no quadrilateral found in '" + input + "'");
 
         const std::vector<cv::Point2f> q = orderCorners(squares[0]);
+        // The bars: a document is the box mode's confident choice, a real part of the photo, and
+        // shaped like a page, a screen or a board (a strip of sheet music or a thin bar is not).
+        const double area = std::abs(cv::contourArea(q)) / (double(image.cols) * image.rows);
+        const cv::RotatedRect box = cv::minAreaRect(q);
+        const double aspect = std::max(box.size.width, box.size.height) / std::max(1.f, std::min(box.size.width, box.size.height));
+        if (!(scores[0] > minScore) || area < minArea || aspect > maxAspect)
+        {
+            char buf[256];
+            std::snprintf(buf, sizeof(buf),
+                          "no document in '%s': the best square has score %.3f (--min-score %.3g), covers %.1f%% of the "
+                          "image (--min-area %.3g), aspect %.2f (--max-aspect %.3g)",
+                          input.c_str(), scores[0], minScore, 100.0 * area, minArea, aspect, maxAspect);
+            die(buf);
+        }
         if (size == cv::Size())
             size = cv::Size(std::max(1, int(std::lround(std::max(dist(q[0], q[1]), dist(q[3], q[2]))))),
                             std::max(1, int(std::lround(std::max(dist(q[0], q[3]), dist(q[1], q[2]))))));

@@ -107,6 +107,27 @@ void BM_Decode(benchmark::State& state)
     state.SetLabel(kModels[state.range(0)]);
 }
 
+// The decode stages as detect() runs them: args model, decode (0: Params::official(), 1: the
+// default, validated and merged), on the network's own input image.
+void BM_DecodeStages(benchmark::State& state)
+{
+    cv::setNumThreads(1);
+    Loaded m(int(state.range(0)));
+    const cv::Mat maps = m.forward().clone();
+    const cv::mlsd::LineSegmentDetector::Params p =
+        state.range(1) ? cv::mlsd::LineSegmentDetector::Params() : cv::mlsd::LineSegmentDetector::Params::official();
+    std::vector<cv::mlsd::detail::Segment> segments;
+    for (auto _ : state)
+    {
+        cv::Mat gray;
+        if (state.range(1))
+            gray = cv::mlsd::detail::validationImage(m.blob);
+        cv::mlsd::detail::decodeStages(maps, gray.empty() ? nullptr : &gray, m.info.inputSize, image().size(), p, segments);
+    }
+    state.SetLabel(std::string(kModels[state.range(0)]) + (state.range(1) ? " default" : " official"));
+    state.counters["segments"] = double(segments.size());
+}
+
 void allModels(benchmark::internal::Benchmark* b)
 {
     for (int m = 0; m < 4; m++)
@@ -123,5 +144,8 @@ BENCHMARK(BM_NetworkStock)->Apply(allModels);
 BENCHMARK(BM_Preprocess)->Args({0, 1})->Args({0, 2})->Args({2, 1})->Args({2, 2})->ArgNames({"model", "threads"})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Decode)->Args({0, 1})->Args({2, 1})->ArgNames({"model", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK(BM_DecodeStages)->ArgsProduct({{0, 1, 2, 3}, {0, 1}})->ArgNames({"model", "default"})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

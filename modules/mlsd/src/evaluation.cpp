@@ -89,6 +89,33 @@ void StructuralAP::add(const std::vector<Vec4f>& predictions, const std::vector<
     images++;
 }
 
+void StructuralAP::operatingPoint(std::vector<double>& precision, std::vector<double>& recall) const
+{
+    precision.assign(thresholds.size(), 0.0);
+    recall.assign(thresholds.size(), 0.0);
+    for (size_t t = 0; t < thresholds.size(); t++)
+    {
+        const double tp = double(std::accumulate(truePos[t].begin(), truePos[t].end(), 0));
+        if (!truePos[t].empty())
+            precision[t] = tp / double(truePos[t].size());
+        if (gtCount > 0)
+            recall[t] = tp / double(gtCount);
+    }
+}
+
+int countNearDuplicates(const std::vector<Vec4f>& lines, float angleDegrees, float distance, float overlap)
+{
+    int n = 0;
+    for (size_t i = 1; i < lines.size(); i++)
+        for (size_t j = 0; j < i; j++)
+            if (detail::isNearDuplicate(lines[i], lines[j], angleDegrees, distance, overlap))
+            {
+                n++;
+                break;
+            }
+    return n;
+}
+
 std::vector<double> StructuralAP::compute() const
 {
     std::vector<double> result(thresholds.size(), 0.0);

@@ -8,32 +8,55 @@
 namespace cv {
 namespace mlsd {
 
+namespace detail {
+void checkDetectorParams(const LineSegmentDetector::Params& p)
+{
+    checkDecodeParams(p);
+    if (p.inputSize != Size() && (p.inputSize.width < 32 || p.inputSize.height < 32 || p.inputSize.width > 4096 ||
+                                  p.inputSize.height > 4096 || p.inputSize.width % 32 || p.inputSize.height % 32))
+        CV_Error(Error::StsOutOfRange, "mlsd: Params::inputSize must be empty (the model's) or multiples of 32 in [32, 4096], got " +
+                                       std::to_string(p.inputSize.width) + "x" + std::to_string(p.inputSize.height));
+}
+
+} // namespace detail
+
 LineSegmentDetector::Params::Params()
-    : scoreThreshold(0.10f), lengthThreshold(40.f), topK(200), clipToImage(true),
-      mergeDistance(0.f), refineEndpoints(false), inputSize(), keepAspectRatio(false),
+    : scoreThreshold(0.10f), lengthThreshold(20.f), topK(200), refineEndpoints(false),
+      validateSegments(true), validationAngle(22.5f), nfaThreshold(0.f), fitToImage(true),
+      mergeAngle(3.f), mergeDistance(2.f), mergeOverlap(0.5f), clipToImage(true), inputSize(), keepAspectRatio(false),
       backend(dnn::DNN_BACKEND_OPENCV), target(dnn::DNN_TARGET_CPU), fastConvolution(true), fastConvolutionKernel("auto"),
       precision(PRECISION_FP32)
 {
 }
 
-LineSegmentDetector::Params LineSegmentDetector::Params::forControlNet()
+LineSegmentDetector::Params LineSegmentDetector::Params::official()
 {
     Params p;
     p.scoreThreshold = 0.10f;
+    p.lengthThreshold = 40.f;  // the official 20 output-map px
+    p.validateSegments = false;
+    p.fitToImage = false;
+    p.mergeDistance = 0.f;
+    p.clipToImage = false;
+    return p;
+}
+
+LineSegmentDetector::Params LineSegmentDetector::Params::forControlNet()
+{
+    Params p = official();
+    p.scoreThreshold = 0.10f;
     p.lengthThreshold = 0.2f;  // the annotator's distance threshold 0.1, in output-map px
     p.topK = 200;
-    p.clipToImage = false;
     p.inputSize = Size(512, 512);
     return p;
 }
 
 LineSegmentDetector::Params LineSegmentDetector::Params::forEvaluation()
 {
-    Params p;
+    Params p = official();
     p.topK = 1000;
     p.scoreThreshold = 0.f;
     p.lengthThreshold = 0.f;
-    p.clipToImage = false;
     return p;
 }
 
@@ -44,9 +67,15 @@ void LineSegmentDetector::Params::read(const FileNode& fn)
     if (!fn["scoreThreshold"].empty()) fn["scoreThreshold"] >> scoreThreshold;
     if (!fn["lengthThreshold"].empty()) fn["lengthThreshold"] >> lengthThreshold;
     if (!fn["topK"].empty()) fn["topK"] >> topK;
-    if (!fn["clipToImage"].empty()) { int v = 0; fn["clipToImage"] >> v; clipToImage = v != 0; }
-    if (!fn["mergeDistance"].empty()) fn["mergeDistance"] >> mergeDistance;
     if (!fn["refineEndpoints"].empty()) { int v = 0; fn["refineEndpoints"] >> v; refineEndpoints = v != 0; }
+    if (!fn["validateSegments"].empty()) { int v = 0; fn["validateSegments"] >> v; validateSegments = v != 0; }
+    if (!fn["validationAngle"].empty()) fn["validationAngle"] >> validationAngle;
+    if (!fn["nfaThreshold"].empty()) fn["nfaThreshold"] >> nfaThreshold;
+    if (!fn["fitToImage"].empty()) { int v = 0; fn["fitToImage"] >> v; fitToImage = v != 0; }
+    if (!fn["mergeAngle"].empty()) fn["mergeAngle"] >> mergeAngle;
+    if (!fn["mergeDistance"].empty()) fn["mergeDistance"] >> mergeDistance;
+    if (!fn["mergeOverlap"].empty()) fn["mergeOverlap"] >> mergeOverlap;
+    if (!fn["clipToImage"].empty()) { int v = 0; fn["clipToImage"] >> v; clipToImage = v != 0; }
     if (!fn["inputSize"].empty()) { std::vector<int> v; fn["inputSize"] >> v; if (v.size() == 2) inputSize = Size(v[0], v[1]); }
     if (!fn["keepAspectRatio"].empty()) { int v = 0; fn["keepAspectRatio"] >> v; keepAspectRatio = v != 0; }
     if (!fn["backend"].empty()) fn["backend"] >> backend;
@@ -61,9 +90,15 @@ void LineSegmentDetector::Params::write(FileStorage& fs) const
     fs << "scoreThreshold" << scoreThreshold;
     fs << "lengthThreshold" << lengthThreshold;
     fs << "topK" << topK;
-    fs << "clipToImage" << int(clipToImage);
-    fs << "mergeDistance" << mergeDistance;
     fs << "refineEndpoints" << int(refineEndpoints);
+    fs << "validateSegments" << int(validateSegments);
+    fs << "validationAngle" << validationAngle;
+    fs << "nfaThreshold" << nfaThreshold;
+    fs << "fitToImage" << int(fitToImage);
+    fs << "mergeAngle" << mergeAngle;
+    fs << "mergeDistance" << mergeDistance;
+    fs << "mergeOverlap" << mergeOverlap;
+    fs << "clipToImage" << int(clipToImage);
     fs << "inputSize" << std::vector<int>{inputSize.width, inputSize.height};
     fs << "keepAspectRatio" << int(keepAspectRatio);
     fs << "backend" << backend;
@@ -92,20 +127,18 @@ public:
     void detect(InputArray image, OutputArray lines, OutputArray width, OutputArray prec, OutputArray nfa) CV_OVERRIDE
     {
         CV_TRACE_FUNCTION();
-        Mat scores;
-        run(image, lines, scores);
-        const int n = scores.cols;
-        if (width.needed()) Mat(1, n, CV_32F, Scalar(1.0)).copyTo(width);
-        if (prec.needed()) Mat(1, n, CV_32F, Scalar(0.0)).copyTo(prec);
-        if (nfa.needed()) scores.copyTo(nfa);
+        const bool measure = width.needed() || prec.needed() || nfa.needed();
+        std::vector<detail::Segment> segments;
+        const float precValue = run(image, measure, segments);
+        detail::writeSegments(segments, lines, noArray(), width, prec, nfa, precValue);
     }
 
     void detectWithScores(InputArray image, OutputArray lines, OutputArray scores) CV_OVERRIDE
     {
         CV_TRACE_FUNCTION();
-        Mat s;
-        run(image, lines, s);
-        if (scores.needed()) s.copyTo(scores);
+        std::vector<detail::Segment> segments;
+        run(image, false, segments);
+        detail::writeSegments(segments, lines, scores, noArray(), noArray(), noArray(), 0.f);
     }
 
     void detectSquares(InputArray image, OutputArrayOfArrays squares, OutputArray scores, OutputArray lines,
@@ -200,12 +233,18 @@ private:
         return net.forward(info.outputName);
     }
 
-    void run(InputArray image, OutputArray lines, Mat& scores)
+    // The decode stages on the network's maps; the image is read (its support measured) when
+    // validation is on or @p measure asks for width, prec and nfa. Returns the prec value.
+    float run(InputArray image, bool measure, std::vector<detail::Segment>& segments)
     {
         std::lock_guard<std::mutex> lock(mutex);
         Size inputSize;
         Mat maps = forward(image, inputSize);
-        decodeSegments(maps, inputSize, image.size(), params, lines, scores);
+        Mat gray;
+        if (measure || params.validateSegments || params.fitToImage)
+            gray = detail::validationImage(blob);
+        detail::decodeStages(maps, gray.empty() ? nullptr : &gray, inputSize, image.size(), params, segments);
+        return float(detail::alignmentProbability(params.validationAngle));
     }
 
     mutable std::mutex mutex;

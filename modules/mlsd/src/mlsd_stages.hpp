@@ -10,8 +10,8 @@
 //   graph/onnx_graph.cpp         the ONNX graph helpers those use
 //   layers/fast_convolution_layer.cpp  the custom cv::dnn layer for the dense convolutions
 //   preprocessing.cpp            image -> network input blob
-//   decoding.cpp                 network output maps -> segments (public: cv::mlsd::decodeSegments)
-//   squares.cpp                  network output maps -> boxes (public: cv::mlsd::decodeSquares)
+//   decode/                      network output maps -> segments and boxes (decode/decode_stages.hpp:
+//                                the official segments, validation, merging, the box mode)
 //   line_map.cpp                 segments -> ControlNet line maps (public: cv::mlsd::drawLineMap)
 //   line_segment_detector.cpp    the detector that ties them together
 
@@ -19,6 +19,7 @@
 #define OPENCV_MLSD_STAGES_HPP
 
 #include "opencv2/mlsd.hpp"
+#include "decode/decode_stages.hpp"
 #include <string>
 #include <vector>
 
@@ -74,28 +75,11 @@ CV_EXPORTS void checkPrecision(const LineSegmentDetector::Params& p, const std::
 //! Whether this build and CPU run PRECISION_INT16 (AVX-512 VNNI).
 CV_EXPORTS bool int16Available();
 
-//! decoding.cpp: channels of the 16 output maps that inference reads (the TP maps, official order).
-enum MapChannel { kTpCentre = 7, kTpStartDx = 8, kTpStartDy = 9, kTpEndDx = 10, kTpEndDy = 11 };
-
-//! A surviving centre: its sigmoid score and row-major cell index in the output map.
-struct Centre
-{
-    float score;
-    int index;
-};
-
-//! The output blob as decoding reads it, continuous; throws cv::Exception (StsBadArg, naming
-//! @p caller) unless it is 1 x C x h x w CV_32F with C >= 12.
-Mat checkOutputMaps(InputArray maps, const char* caller);
-
-//! The official centre selection: sigmoid of the TP centre map (into @p score, h*w), 3x3 max
-//! suppression (ties keep every tied cell), the @p topK best survivors, ties by lower index.
-std::vector<Centre> topCentres(const Mat& maps, int topK, std::vector<float>& score);
-
-//! Throws cv::Exception (StsOutOfRange) naming the first field of @p p out of its range.
+//! line_segment_detector.cpp: throws cv::Exception (StsOutOfRange) naming the first field of @p p
+//! out of its range.
 CV_EXPORTS void checkDetectorParams(const LineSegmentDetector::Params& p);
 
-//! The network input size for one image: Params::inputSize (or the model's), with the shorter
+//! preprocessing.cpp: the network input size for one image: Params::inputSize (or the model's), with the shorter
 //! side following the image's aspect ratio when Params::keepAspectRatio is set.
 CV_EXPORTS Size networkInputSize(Size modelSize, const LineSegmentDetector::Params& p, Size imageSize);
 

@@ -12,6 +12,19 @@ namespace cv {
 namespace mlsd {
 namespace detail {
 
+Size networkInputSize(Size modelSize, const LineSegmentDetector::Params& p, Size imageSize)
+{
+    Size s = p.inputSize == Size() ? modelSize : p.inputSize;
+    if (!p.keepAspectRatio || imageSize.width <= 0 || imageSize.height <= 0)
+        return s;
+    // The longer side keeps its length, the shorter follows the image, in steps of 32 (the
+    // encoder's total stride).
+    const int side = std::max(s.width, s.height);
+    const double r = double(imageSize.width) / imageSize.height;
+    const int other = std::max(32, int(std::lround(side * std::min(r, 1.0 / r) / 32.0)) * 32);
+    return r >= 1 ? Size(side, other) : Size(other, side);
+}
+
 void makeInputBlob(InputArray _image, Size inputSize, int channels, Mat& blob)
 {
     CV_TRACE_FUNCTION();

@@ -343,13 +343,15 @@ TEST(Mlsd_FastConvolution, a_kernel_this_cpu_lacks_is_refused_with_the_list)
 
 // The whole detector with each kernel and with cv::dnn's layers (fastConvolution off): the same
 // segments.
+// On the official decode: validation and merging are decisions at thresholds, which a 1e-5
+// difference in the maps may flip for a segment sitting on one.
 TEST(Mlsd_FastConvolution, detector_gives_the_same_segments_with_every_kernel)
 {
     const Mat img = imread(findDataFile("images/building.jpg"), IMREAD_COLOR);
     ASSERT_FALSE(img.empty());
     for (const char* model : {"mlsd_512x512_tiny.onnx", "mlsd_512x512_large.onnx"})
     {
-        cv::mlsd::LineSegmentDetector::Params off;
+        cv::mlsd::LineSegmentDetector::Params off = cv::mlsd::LineSegmentDetector::Params::official();
         off.fastConvolution = false;
         Ptr<cv::mlsd::LineSegmentDetector> det = cv::mlsd::createLineSegmentDetector(findModel(model), off);
         std::vector<Vec4f> ref;
@@ -357,7 +359,7 @@ TEST(Mlsd_FastConvolution, detector_gives_the_same_segments_with_every_kernel)
         ASSERT_GT(ref.size(), 20u) << model;
         for (const std::string& kernel : kernels())
         {
-            cv::mlsd::LineSegmentDetector::Params on;
+            cv::mlsd::LineSegmentDetector::Params on = cv::mlsd::LineSegmentDetector::Params::official();
             on.fastConvolutionKernel = kernel;
             det->setParams(on);  // re-imports the graph with that kernel
             std::vector<Vec4f> got;

@@ -41,17 +41,21 @@ TEST(Mlsd_Detector, works_behind_cv_LineSegmentDetector)
     ASSERT_EQ(width.total(), lines.size());
     ASSERT_EQ(prec.total(), lines.size());
     ASSERT_EQ(nfa.total(), lines.size());
+    // LSD's meaning: a measured width (px), the chance probability of an aligned pixel, and
+    // -log10(NFA) above the validation threshold for every segment kept.
     for (int i = 0; i < nfa.cols; i++)
     {
-        EXPECT_EQ(width.at<float>(i), 1.f);
-        EXPECT_EQ(prec.at<float>(i), 0.f);
-        EXPECT_GT(nfa.at<float>(i), 0.1f);
-        EXPECT_LT(nfa.at<float>(i), 1.f);
-        if (i)
-        {
-            EXPECT_LE(nfa.at<float>(i), nfa.at<float>(i - 1));  // best first
-        }
+        EXPECT_GE(width.at<float>(i), 1.f);
+        EXPECT_LE(width.at<float>(i), 7.f * img.cols / 320.f);
+        EXPECT_EQ(prec.at<float>(i), 0.25f);
+        EXPECT_GT(nfa.at<float>(i), 0.f);
     }
+    // Best score first.
+    std::vector<float> scores;
+    cv::mlsd::createLineSegmentDetector(tinyModel())->detectWithScores(gray, again, scores);
+    expectSameLines(lines, again, "detectWithScores");
+    for (size_t i = 1; i < scores.size(); i++)
+        EXPECT_LE(scores[i], scores[i - 1]);
     // drawSegments and compareSegments are imgproc's.
     Mat ours = img.clone(), theirs = img.clone();
     lsd->drawSegments(ours, lines);
@@ -134,6 +138,51 @@ TEST(Mlsd_Detector, clipping_keeps_segments_inside_the_image)
     }
 }
 
+// The default decode against the official one on a photograph: the stacks of near copies go, and
+// what is left the image supports. Params::official() is the official output unchanged.
+TEST(Mlsd_Detector, default_decode_gives_one_segment_per_line)
+{
+    Mat img = buildingImage();
+    for (const std::string key : {"320x320_tiny", "512x512_large"})
+    {
+        const std::string model = findModel("mlsd_" + key + ".onnx");
+        std::vector<Vec4f> official, ours;
+        cv::mlsd::createLineSegmentDetector(model, Params::official())->detect(img, official);
+        Mat width, prec, nfa;
+        cv::mlsd::createLineSegmentDetector(model)->detect(img, ours, width, prec, nfa);
+        const int dupOfficial = cv::mlsd::countNearDuplicates(official), dupOurs = cv::mlsd::countNearDuplicates(ours);
+        std::printf("[ drop-in ] building.jpg %s: official %zu segments, %d near duplicates; default %zu, %d\n", key.c_str(),
+                    official.size(), dupOfficial, ours.size(), dupOurs);
+        EXPECT_LE(dupOurs, std::max(1, int(0.02 * ours.size()))) << key;
+        if (key == "512x512_large")
+        {
+            EXPECT_GT(dupOfficial, int(0.05 * official.size())) << key;  // what the merging is for
+        }
+    }
+}
+
+// decodeSegments() with the image runs the same stages as detect().
+TEST(Mlsd_Detector, decode_segments_with_the_image_matches_detect)
+{
+    Mat img = imread(findDataFile("images/home.jpg"), IMREAD_COLOR);
+    cv::mlsd::detail::ModelInfo info;
+    dnn::Net net = cv::mlsd::detail::loadModel(tinyModel(), info, "auto");
+    Mat blob;
+    cv::mlsd::detail::makeInputBlob(img, info.inputSize, info.inputChannels, blob);
+    net.setInput(blob);
+    Mat maps = net.forward(info.outputName);
+    std::vector<Vec4f> fromMaps, fromDetect, withoutImage;
+    std::vector<float> scores;
+    cv::mlsd::decodeSegments(maps, info.inputSize, img.size(), Params(), fromMaps, scores, img);
+    cv::mlsd::createLineSegmentDetector(tinyModel())->detect(img, fromDetect);
+    expectSameLines(fromMaps, fromDetect, "decodeSegments with the image vs detect");
+    // Without the image there is nothing to validate against: more segments.
+    cv::mlsd::decodeSegments(maps, info.inputSize, img.size(), Params(), withoutImage);
+    EXPECT_GT(withoutImage.size(), fromMaps.size());
+    EXPECT_THROW(cv::mlsd::decodeSegments(maps, info.inputSize, Size(10, 10), Params(), fromMaps, noArray(), img),
+                 cv::Exception);
+}
+
 TEST(Mlsd_Detector, reads_input_size_and_variant_from_the_graph)
 {
     // A 320 tiny model under a 512 large name: the graph, not the name, decides.
@@ -183,8 +232,14 @@ TEST(Mlsd_Params, write_then_read_round_trips)
     p.lengthThreshold = 12.5f;
     p.topK = 77;
     p.clipToImage = false;
-    p.mergeDistance = 3.5f;
     p.refineEndpoints = true;
+    p.validateSegments = false;
+    p.validationAngle = 11.25f;
+    p.nfaThreshold = -2.5f;
+    p.fitToImage = false;
+    p.mergeAngle = 4.5f;
+    p.mergeDistance = 3.5f;
+    p.mergeOverlap = 0.25f;
     p.inputSize = Size(640, 480);
     p.keepAspectRatio = true;
     p.backend = cv::dnn::DNN_BACKEND_OPENCV;
@@ -204,8 +259,14 @@ TEST(Mlsd_Params, write_then_read_round_trips)
     EXPECT_EQ(q.lengthThreshold, 12.5f);
     EXPECT_EQ(q.topK, 77);
     EXPECT_FALSE(q.clipToImage);
-    EXPECT_EQ(q.mergeDistance, 3.5f);
     EXPECT_TRUE(q.refineEndpoints);
+    EXPECT_FALSE(q.validateSegments);
+    EXPECT_EQ(q.validationAngle, 11.25f);
+    EXPECT_EQ(q.nfaThreshold, -2.5f);
+    EXPECT_FALSE(q.fitToImage);
+    EXPECT_EQ(q.mergeAngle, 4.5f);
+    EXPECT_EQ(q.mergeDistance, 3.5f);
+    EXPECT_EQ(q.mergeOverlap, 0.25f);
     EXPECT_EQ(q.inputSize, Size(640, 480));
     EXPECT_TRUE(q.keepAspectRatio);
     EXPECT_FALSE(q.fastConvolution);
@@ -216,8 +277,23 @@ TEST(Mlsd_Params, write_then_read_round_trips)
     d.read(FileNode());
     EXPECT_EQ(d.topK, 200);
     EXPECT_EQ(d.scoreThreshold, 0.10f);
-    EXPECT_EQ(d.lengthThreshold, 40.f);
+    EXPECT_EQ(d.lengthThreshold, 20.f);
     EXPECT_TRUE(d.clipToImage);
+    EXPECT_TRUE(d.validateSegments);
+    EXPECT_TRUE(d.fitToImage);
+    EXPECT_EQ(d.mergeDistance, 2.f);
+    // The official preset: the official thresholds, every stage beyond it off.
+    const Params o = Params::official();
+    EXPECT_EQ(o.scoreThreshold, 0.10f);
+    EXPECT_EQ(o.lengthThreshold, 40.f);
+    EXPECT_EQ(o.topK, 200);
+    EXPECT_FALSE(o.validateSegments);
+    EXPECT_FALSE(o.fitToImage);
+    EXPECT_EQ(o.mergeDistance, 0.f);
+    EXPECT_FALSE(o.clipToImage);
+    EXPECT_FALSE(o.refineEndpoints);
+    EXPECT_FALSE(Params::forEvaluation().validateSegments);
+    EXPECT_EQ(Params::forControlNet().mergeDistance, 0.f);
     EXPECT_TRUE(d.fastConvolution);
     EXPECT_EQ(d.fastConvolutionKernel, "auto");
     EXPECT_EQ(d.precision, int(cv::mlsd::LineSegmentDetector::PRECISION_FP32));

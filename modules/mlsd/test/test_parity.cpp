@@ -82,8 +82,7 @@ TEST_P(Mlsd_Parity, matches_official_pipeline_on_shared_images)
     FileStorage fs(findDataFile("reference/mlsd_official_reference.json"), FileStorage::READ);
     ASSERT_TRUE(fs.isOpened());
     FileNode decodeNode = fs["decode"];
-    cv::mlsd::LineSegmentDetector::Params p;
-    p.clipToImage = false;  // the reference is the raw official output
+    cv::mlsd::LineSegmentDetector::Params p = cv::mlsd::LineSegmentDetector::Params::official();
     p.topK = int(decodeNode["topk"]);
     p.scoreThreshold = float(decodeNode["score_thr"]);
     p.lengthThreshold = 2.f * float(decodeNode["dist_thr"]);  // map px -> input px

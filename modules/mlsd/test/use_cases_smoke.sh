@@ -46,6 +46,13 @@ scan)
   check_refused "no quadrilateral" mlsd_scan "$cli" --model "$large" --input "$out/blank.pgm" --output "$out/none.png"
   grep -q "no quadrilateral found" "$out/err" || fail "no-square message: $(cat "$out/err")"
   [ ! -e "$out/none.png" ] || fail "an output was written although no square was found"
+  # Sheet music: the box mode's best "square" is a thin strip with a negative score, no document.
+  notes=/usr/share/doc/opencv-doc/examples/data/notes.png
+  if [ -r "$notes" ]; then
+    check_refused "no document" mlsd_scan "$cli" --model "$large" --input "$notes" --output "$out/notes.png"
+    grep -q "no document" "$out/err" || fail "no-document message: $(cat "$out/err")"
+    [ ! -e "$out/notes.png" ] || fail "an output was written for sheet music"
+  fi
   check_refused "missing image" mlsd_scan "$cli" --model "$large" --input "$out/nothing.png" --output "$out/x.png"
   check_refused "bad size" mlsd_scan "$cli" --model "$large" --input "$data/images/sudoku.png" --output "$out/x.png" --size 3x
   echo "PASS: mlsd_scan rectified sudoku.png to ${w}x${h} and refused a blank image"

@@ -78,12 +78,28 @@ public:
         PRECISION_INT16 = 1
     };
 
-    /** @brief Detection settings. The defaults are the official M-LSD pipeline's display settings. */
+    /** @brief Detection settings.
+
+    The default is the drop-in detector: the official pipeline's segments (score, length, top-K),
+    then these stages, in this order, each one switched by its fields:
+    1. **validation** (#validateSegments): each segment is moved onto the edge its supporting pixels
+       fit (#fitToImage), tested against the image a contrario, as LSD validates its own, and kept
+       only when it is meaningful (-log10(NFA) > #nfaThreshold); this is also where detect()'s
+       width, prec and nfa come from;
+    2. **merging** (#mergeDistance > 0): a segment that lies along a better-scoring one already kept
+       (direction within #mergeAngle, both ends within #mergeDistance of its line, overlapping it by
+       #mergeOverlap of the shorter's length) is dropped, so that one line gives one segment;
+    3. **clipping** (#clipToImage) to the image rectangle.
+
+    official() switches them all off: the official M-LSD pipeline's output, exactly (the parity
+    tests run it). forEvaluation() and forControlNet() start from it. doc/accuracy.md has what each
+    stage changes (near-duplicate rate, precision, recall, sAP) for every model.
+    */
     struct CV_EXPORTS_W_SIMPLE Params
     {
         CV_WRAP Params();
 
-        //! @name Decoding: what decodeSegments() reads
+        //! @name The official segments: what the network's centre and displacement maps give
         //! @{
 
         /** Keep a centre only when its score (sigmoid of the centre map, 0..1) is strictly greater
@@ -101,21 +117,65 @@ public:
             (official default 200). Range [1, 100000]. */
         CV_PROP_RW int topK;
 
-        /** Clip every segment to the image rectangle [0, W] x [0, H] (in float; a segment wholly
-            outside is dropped). The official pipeline does not clip, and its segments can end
-            well outside the image; set this to false to get them unchanged. Default true. */
-        CV_PROP_RW bool clipToImage;
-
-        /** Beyond the official decode (off by default): drop a segment when both of its end points
-            lie within this distance, in network-input pixels, of those of a better-scoring
-            segment already kept (either order). 0 disables it. */
-        CV_PROP_RW float mergeDistance;
-
         /** Beyond the official decode (off by default): average each segment's end points with
             those its 3x3 neighbour cells predict for the same segment, weighted by their centre
             score. */
         CV_PROP_RW bool refineEndpoints;
+        //! @}
 
+        //! @name Validation: the segment's support in the image, a contrario (LSD's test)
+        //! @{
+
+        /** Keep only the segments the image supports (default true): count the pixels of the
+            best rectangle along the segment (every band of whole-pixel rows up to 3 network-input
+            px either side of it) whose gradient is aligned with the segment's normal within
+            #validationAngle, either sign (a thin bright line has opposite gradients on its two
+            sides), and keep the segment when -log10(NFA) > #nfaThreshold, NFA being the number of
+            tests times the binomial tail of that count, as in LSD. Computed on the network's
+            input image (the image resized to the input size, as gray). With it off, detect()
+            still measures width, prec and nfa (when asked for) but drops nothing. */
+        CV_PROP_RW bool validateSegments;
+
+        /** The angle tolerance of validation, degrees, either side of the normal (LSD's ang_th,
+            22.5). A pixel is aligned by chance with probability #validationAngle / 90. Range
+            [0.5, 89.5]. */
+        CV_PROP_RW float validationAngle;
+
+        /** Validation keeps a segment when -log10(NFA) is strictly greater than this (LSD's
+            log_eps, 0: at most one false detection expected per image of noise). Any finite value. */
+        CV_PROP_RW float nfaThreshold;
+
+        /** Move each segment onto the line that the aligned pixels of its best rectangle fit
+            (weighted by their gradient, its extent unchanged), where the moved segment is better
+            supported (default true). The network's displacements are regressed at the output
+            map's half resolution; the image's edges are sharper than that. */
+        CV_PROP_RW bool fitToImage;
+        //! @}
+
+        //! @name Merging: one segment per line
+        //! @{
+
+        /** Largest direction difference, degrees, between a segment and a better one for it to
+            be a near duplicate. Range [0, 90]. Default 3. */
+        CV_PROP_RW float mergeAngle;
+
+        /** Largest distance, network-input pixels, of each end point of a segment from the line
+            through a better one for it to be a near duplicate; 0 switches merging off. Range
+            [0, inf). Default 2. */
+        CV_PROP_RW float mergeDistance;
+
+        /** Smallest overlap of the two segments' extents along the better one's line, as a
+            fraction of the shorter one's length, for a near duplicate. Range [0, 1]. Default 0.5. */
+        CV_PROP_RW float mergeOverlap;
+        //! @}
+
+        //! @name Clipping
+        //! @{
+
+        /** Clip every segment to the image rectangle [0, W] x [0, H] (in float; a segment wholly
+            outside is dropped). The official pipeline does not clip, and its segments can end
+            well outside the image; official() switches this off. Default true. */
+        CV_PROP_RW bool clipToImage;
         //! @}
 
         //! @name Engine: the network's input size, cv::dnn backend and target, the fast convolution
@@ -170,20 +230,27 @@ public:
         CV_PROP_RW int precision;
         //! @}
 
-        /** @brief The evaluation preset: top-K 1000, score > 0, no length threshold, no clipping.
+        /** @brief The official M-LSD pipeline's decode (its `pred_lines`, display settings): score
+            > 0.10, length > 20 output-map px (40 input px), top-K 200; no validation, no merging,
+            no clipping. Its segments are the official ones to a small fraction of a pixel.
+            @return the defaults with those thresholds, #validateSegments and #fitToImage false,
+            #mergeDistance 0 and #clipToImage false. */
+        CV_WRAP static Params official();
+
+        /** @brief The evaluation preset: official() with top-K 1000, score > 0, no length threshold.
             With these settings the official weights reproduce the paper's sAP figures; the
-            display defaults drop the low-score segments that recall needs.
-            @return the defaults with those four fields changed. */
-        static Params forEvaluation();
+            display thresholds drop the low-score segments that recall needs.
+            @return official() with those three fields changed. */
+        CV_WRAP static Params forEvaluation();
 
         /** @brief The settings of ControlNet's "mlsd" annotator (lllyasviel/ControlNet
-            `annotator/mlsd`, its defaults): score > 0.10, length > 0.1 output-map px (0.2 input px,
+            `annotator/mlsd`, its defaults), on official(): score > 0.10, length > 0.1 output-map px (0.2 input px,
             practically no threshold), top-K 200, no clipping, 512 x 512 input. The annotator runs its
             network at the image's own size after resizing the short side to 512 and both sides to
             multiples of 64: set #inputSize to controlNetInputSize() of each image for that. Use it
             with `mlsd_512x512_large.onnx` and draw the result with drawLineMap().
-            @return the defaults with those fields changed. */
-        static Params forControlNet();
+            @return official() with those fields changed. */
+        CV_WRAP static Params forControlNet();
 
         /** @brief Reads the fields present in @p fn (names as the members); absent ones keep their value.
             @param fn a map node, e.g. `fs["params"]`; an empty node changes nothing. */
@@ -202,11 +269,16 @@ public:
            network was trained on 8-bit images; NaN or infinite values are refused.
     @param lines output segments `(x1, y1, x2, y2)` in image pixels, best score first:
            `std::vector<Vec4f>`, `std::vector<Vec4i>` (rounded) or a `1xN CV_32FC4` Mat.
-    @param width `1xN CV_32F`, 1.0 for every segment: M-LSD does not estimate a line width
-           (cv::LineSegmentDetector's refined widths have no counterpart).
-    @param prec `1xN CV_32F`, 0 for every segment: M-LSD has no angle-precision parameter.
-    @param nfa `1xN CV_32F`, the segment's centre score in (0, 1). Like LSD's `-log10(NFA)`,
-           larger means more confident, but the scales differ.
+    @param width `1xN CV_32F`, the width of each segment's supporting rectangle in image pixels
+           (Params::validateSegments), measured from the image: the band of pixels along it whose
+           gradient is aligned with it (both sides of a thin line, one or two rows for a step edge).
+           0 where no band is supported (possible only with validation off).
+    @param prec `1xN CV_32F`, as LSD's: the probability that a pixel is aligned by chance,
+           Params::validationAngle / 90 (0.25 at the default 22.5 degrees, as the sign of the
+           gradient is not used; LSD's oriented test has 0.125).
+    @param nfa `1xN CV_32F`, as LSD's: -log10(NFA) of the segment's supporting rectangle (larger is
+           better; > Params::nfaThreshold for every segment kept when validation is on).
+    Width, prec and nfa are computed only when asked for or when validation is on.
     */
     CV_WRAP virtual void detect(InputArray image, OutputArray lines,
                                 OutputArray width = noArray(), OutputArray prec = noArray(),
@@ -215,7 +287,8 @@ public:
     /** @brief Detects line segments and returns each one's confidence.
     @param image as in detect().
     @param lines as in detect().
-    @param scores `1xN CV_32F` (or `std::vector<float>`), the centre score of each segment.
+    @param scores `1xN CV_32F` (or `std::vector<float>`), the centre score of each segment
+           (the network's confidence, in (0, 1)).
     */
     CV_WRAP virtual void detectWithScores(InputArray image, OutputArray lines, OutputArray scores) = 0;
 
@@ -288,24 +361,28 @@ cv::dnn's own layers where "scalar" is the only one.
 */
 CV_EXPORTS_W std::vector<String> getFastConvolutionKernels();
 
-/** @brief Turns M-LSD output maps into segments, as the official pipeline's decode does.
+/** @brief Turns M-LSD output maps into segments: the decode stages of detect().
 
 The network part of detect() produces @p maps; this is the rest. Useful with another runtime.
-Steps: sigmoid of the centre map (channel 7), 3x3 max-suppression (a cell survives when it equals
-its neighbourhood's maximum; ties keep every tied cell), the `topK` best survivors (ties by lower
-row-major index), thresholds, then `start = c + (ch 8, ch 9)`, `end = c + (ch 10, ch 11)` scaled
-to @p imageSize.
+The official segments: sigmoid of the centre map (channel 7), 3x3 max-suppression (a cell survives
+when it equals its neighbourhood's maximum; ties keep every tied cell), the `topK` best survivors
+(ties by lower row-major index), thresholds, then `start = c + (ch 8, ch 9)`,
+`end = c + (ch 10, ch 11)`; then validation (when @p image is given), merging and clipping as
+@p params says (LineSegmentDetector::Params), scaled to @p imageSize. With
+LineSegmentDetector::Params::official() it is the official pipeline's decode.
 
 @param maps `1 x C x h x w` CV_32F blob, C >= 12, channel order as the official models.
 @param inputSize the network's input size S (width, height); map pixels are S / w input pixels.
 @param imageSize size of the image the segments are reported for.
-@param params thresholds, top-K and clipping (backend and target are ignored).
+@param params the decode fields (backend, target and the other engine fields are ignored).
 @param lines `1xN CV_32FC4`, `std::vector<Vec4f>` or `std::vector<Vec4i>`, best score first.
 @param scores `1xN CV_32F` centre scores, or noArray().
+@param image the image the maps were computed from, as passed to detect() (of @p imageSize):
+       validation needs it; without it (noArray()) validation is skipped whatever @p params says.
 */
 CV_EXPORTS_W void decodeSegments(InputArray maps, Size inputSize, Size imageSize,
                                  const cv::mlsd::LineSegmentDetector::Params& params,
-                                 OutputArray lines, OutputArray scores = noArray());
+                                 OutputArray lines, OutputArray scores = noArray(), InputArray image = noArray());
 
 /** @brief Draws segments as a line map: the conditioning image of ControlNet's "mlsd" models.
 

@@ -45,6 +45,12 @@ public:
     @return AP for each threshold, in [0, 1] (0 when there is no ground truth). */
     std::vector<double> compute() const;
 
+    /** @brief Precision and recall of all the predictions added, as they are (no score sweep):
+    the operating point a detector's thresholds give.
+    @param precision true positives over predictions, for each threshold, in [0, 1].
+    @param recall true positives over ground-truth segments, for each threshold, in [0, 1]. */
+    void operatingPoint(std::vector<double>& precision, std::vector<double>& recall) const;
+
     /** @brief How many images were added.
     @return the number of add() calls. */
     int imageCount() const { return images; }
@@ -95,6 +101,21 @@ private:
     std::vector<double> tpPred, nPred, tpGt;  //!< per threshold
     double nGt = 0;
 };
+
+/** @brief How many segments lie along a better one (near duplicates): the rate that
+LineSegmentDetector::Params' merging stage brings down.
+
+A segment counts when an earlier one in @p lines (best first) has a direction within
+@p angleDegrees of its own, both of its end points lie within @p distance of that one's line, and
+their extents along that line overlap by at least @p overlap of the shorter one's length.
+@param lines segments, best first, in one coordinate frame (image pixels, say).
+@param angleDegrees direction tolerance, degrees.
+@param distance end-point distance tolerance, in the units of @p lines.
+@param overlap smallest overlap, as a fraction of the shorter segment's length.
+@return the number of segments of @p lines that are near duplicates of an earlier one.
+*/
+CV_EXPORTS int countNearDuplicates(const std::vector<Vec4f>& lines, float angleDegrees = 3.f, float distance = 2.f,
+                                   float overlap = 0.5f);
 
 //! @}
 

@@ -26,11 +26,19 @@ def unmatched(a, b, tol=1.0):
     return n
 
 
+def official_params():
+    # A nested struct's static method: cv2.mlsd.LineSegmentDetector_Params_official (4.10's
+    # generator) or cv2.mlsd_LineSegmentDetector_Params_official (4.6's naming).
+    f = getattr(cv2.mlsd, "LineSegmentDetector_Params_official", None) or getattr(cv2, "mlsd_LineSegmentDetector_Params_official")
+    return f()
+
+
 class MlsdTest(unittest.TestCase):
     def test_detect_matches_the_cpp_reference(self):
-        # Nested structs are exposed as cv2.<namespace>_<Class>_<Struct> by the 4.6 generator.
-        params = cv2.mlsd_LineSegmentDetector_Params()
-        params.clipToImage = False
+        # The official preset: the official pipeline's output.
+        params = official_params()
+        self.assertFalse(params.validateSegments)
+        self.assertEqual(params.mergeDistance, 0)
         lsd = cv2.mlsd.createLineSegmentDetector(os.path.join(MODELS, "mlsd_320x320_tiny.onnx"), params)
         self.assertEqual(lsd.getModelVariant(), "tiny")
         img = cv2.imread(os.path.join(DATA, "images", "building.jpg"))
@@ -40,6 +48,23 @@ class MlsdTest(unittest.TestCase):
         print("cv2.mlsd: %d segments, reference %d" % (len(lines), len(expected)))
         self.assertLessEqual(unmatched(expected, lines), 1)
         self.assertLessEqual(unmatched(lines, expected), 1)
+
+    def test_default_decode_measures_width_prec_nfa(self):
+        # Nested structs are exposed as cv2.<namespace>_<Class>_<Struct> by the 4.6 generator.
+        params = cv2.mlsd_LineSegmentDetector_Params()
+        self.assertTrue(params.validateSegments)
+        self.assertGreater(params.mergeDistance, 0)
+        lsd = cv2.mlsd.createLineSegmentDetector(os.path.join(MODELS, "mlsd_512x512_large.onnx"), params)
+        img = cv2.imread(os.path.join(DATA, "images", "building.jpg"))
+        lines, width, prec, nfa = lsd.detect(img)
+        n = len(lines)
+        self.assertGreater(n, 20)
+        self.assertEqual(width.size, n)
+        self.assertTrue((width >= 1).all())
+        self.assertTrue(np.allclose(prec, 0.25))
+        self.assertTrue((nfa > 0).all())
+        official = cv2.mlsd.createLineSegmentDetector(os.path.join(MODELS, "mlsd_512x512_large.onnx"), official_params())
+        print("cv2.mlsd: default %d segments, official %d" % (n, len(official.detect(img)[0])))
 
     def test_squares_match_the_official_best_and_line_maps_draw(self):
         lsd = cv2.mlsd.createLineSegmentDetector(os.path.join(MODELS, "mlsd_512x512_large.onnx"))

@@ -1,0 +1,168 @@
+// This file is part of the mlsd module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+
+// The decode stages in the order LineSegmentDetector::Params documents: the official segments,
+// their validation against the image (when the image is at hand), the merging of near duplicates,
+// then the scaling to the image and the clipping. Validation comes before merging so that a
+// better-scoring segment the image does not support cannot take a supported one with it.
+
+#include "precomp.hpp"
+
+#include <limits>
+
+namespace cv {
+namespace mlsd {
+
+namespace {
+
+// Liang-Barsky clip of the segment to [0, w] x [0, h]; false when nothing is left. In double:
+// end points near FLT_MAX apart would overflow float differences into inf and 0 * inf = NaN.
+bool clipSegment(Vec4f& seg, double w, double h)
+{
+    const double x0 = seg[0], y0 = seg[1], dx = double(seg[2]) - seg[0], dy = double(seg[3]) - seg[1];
+    double t0 = 0, t1 = 1;
+    const double p[4] = {-dx, dx, -dy, dy};
+    const double q[4] = {x0, w - x0, y0, h - y0};
+    for (int i = 0; i < 4; i++)
+    {
+        if (p[i] == 0)
+        {
+            if (q[i] < 0)
+                return false;  // parallel to this edge and outside it
+            continue;
+        }
+        const double t = q[i] / p[i];
+        if (p[i] < 0) t0 = std::max(t0, t);
+        else t1 = std::min(t1, t);
+    }
+    if (t0 > t1)
+        return false;
+    auto clamp = [](double v, double hi) { return float(std::min(std::max(v, 0.0), hi)); };
+    seg = Vec4f(clamp(x0 + t0 * dx, w), clamp(y0 + t0 * dy, h), clamp(x0 + t1 * dx, w), clamp(y0 + t1 * dy, h));
+    return true;
+}
+
+void checkRange(float v, float lo, float hi, const char* name)
+{
+    if (!(v >= lo && v <= hi))
+        CV_Error(Error::StsOutOfRange, std::string("mlsd: Params::") + name + " must be in [" + std::to_string(lo) + ", " +
+                                       std::to_string(hi) + "], got " + std::to_string(v));
+}
+
+} // namespace
+
+namespace detail {
+
+// The decoding fields only: decodeSegments never reads the engine's (input size, backend, ...).
+void checkDecodeParams(const LineSegmentDetector::Params& p)
+{
+    const float inf = std::numeric_limits<float>::max();
+    checkRange(p.scoreThreshold, 0.f, 1.f, "scoreThreshold");
+    checkRange(p.lengthThreshold, 0.f, inf, "lengthThreshold");
+    if (p.topK < 1 || p.topK > 100000)
+        CV_Error(Error::StsOutOfRange, "mlsd: Params::topK must be in [1, 100000], got " + std::to_string(p.topK));
+    checkRange(p.mergeAngle, 0.f, 90.f, "mergeAngle");
+    checkRange(p.mergeDistance, 0.f, inf, "mergeDistance");
+    checkRange(p.mergeOverlap, 0.f, 1.f, "mergeOverlap");
+    // Above 90 degrees every gradient is "aligned" and the test means nothing.
+    checkRange(p.validationAngle, 0.5f, 89.5f, "validationAngle");
+    checkRange(p.nfaThreshold, -inf, inf, "nfaThreshold");
+}
+
+void decodeStages(const Mat& maps, const Mat* gray, Size inputSize, Size imageSize, const LineSegmentDetector::Params& p,
+                  std::vector<Segment>& result)
+{
+    std::vector<Segment> segments = officialSegments(maps, inputSize, p);
+    if (gray)
+    {
+        CV_Assert(gray->type() == CV_32F && gray->size() == inputSize);
+        validateSegments(*gray, segments, p, p.validateSegments);
+    }
+    if (p.mergeDistance > 0.f)
+        mergeNearDuplicates(segments, p);
+
+    // Input pixels -> image pixels, per axis, as the official pipeline scales.
+    const double sx = double(imageSize.width) / inputSize.width, sy = double(imageSize.height) / inputSize.height;
+    result.clear();
+    for (Segment s : segments)
+    {
+        const Vec4f& m = s.line;
+        s.line = Vec4f(float(m[0] * sx), float(m[1] * sy), float(m[2] * sx), float(m[3] * sy));
+        auto finite = [](const Vec4f& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) && std::isfinite(v[3]); };
+        if (!finite(s.line))
+            continue;
+        if (p.clipToImage && (!clipSegment(s.line, imageSize.width, imageSize.height) || !finite(s.line)))
+            continue;
+        // The width was measured across the segment in input pixels; across it in the image the
+        // pixel is as long as the scales along the segment's normal make it.
+        const double dx = double(m[2]) - m[0], dy = double(m[3]) - m[1], len = std::sqrt(dx * dx + dy * dy);
+        if (len > 0)
+        {
+            const double nx = -dy / len * sx, ny = dx / len * sy;
+            s.width = float(s.width * std::sqrt(nx * nx + ny * ny));
+        }
+        result.push_back(s);
+    }
+}
+
+} // namespace detail
+
+void decodeSegments(InputArray _maps, Size inputSize, Size imageSize, const LineSegmentDetector::Params& params,
+                    OutputArray _lines, OutputArray _scores, InputArray image)
+{
+    CV_TRACE_FUNCTION();
+    detail::checkDecodeParams(params);
+    Mat maps = detail::checkOutputMaps(_maps, "decodeSegments");
+    if (inputSize.width <= 0 || inputSize.height <= 0 || imageSize.width <= 0 || imageSize.height <= 0)
+        CV_Error(Error::StsBadArg, "mlsd: decodeSegments needs positive input and image sizes");
+
+    Mat gray;
+    if (!image.empty() && (params.validateSegments || params.fitToImage))
+    {
+        if (image.size() != imageSize)
+            CV_Error(Error::StsBadArg, "mlsd: decodeSegments: the image's size differs from imageSize");
+        // The same pixels the detector validates on: the network's input, as gray.
+        Mat blob;
+        detail::makeInputBlob(image, inputSize, 3, blob);
+        gray = detail::validationImage(blob);
+    }
+    std::vector<detail::Segment> segments;
+    detail::decodeStages(maps, gray.empty() ? nullptr : &gray, inputSize, imageSize, params, segments);
+    detail::writeSegments(segments, _lines, _scores, noArray(), noArray(), noArray(), 0.f);
+}
+
+namespace detail {
+
+void writeSegments(const std::vector<Segment>& segments, OutputArray _lines, OutputArray _scores, OutputArray _width,
+                   OutputArray _prec, OutputArray _nfa, float prec)
+{
+    const int n = int(segments.size());
+    if (_lines.needed())
+    {
+        Mat m(1, n, CV_32FC4);
+        for (int i = 0; i < n; i++)
+            m.at<Vec4f>(i) = segments[i].line;
+        // std::vector<Vec4i> (as cv::LineSegmentDetector accepts) gets rounded coordinates.
+        if (_lines.fixedType() && _lines.type() == CV_32SC4)
+            m.convertTo(_lines, CV_32S);
+        else
+            m.copyTo(_lines);
+    }
+    auto column = [&](OutputArray out, float Segment::*field) {
+        if (!out.needed())
+            return;
+        Mat m(1, n, CV_32F);
+        for (int i = 0; i < n; i++)
+            m.at<float>(i) = segments[i].*field;
+        m.copyTo(out);
+    };
+    column(_scores, &Segment::score);
+    column(_width, &Segment::width);
+    column(_nfa, &Segment::logNfa);
+    if (_prec.needed())
+        Mat(1, n, CV_32F, Scalar(prec)).copyTo(_prec);
+}
+
+} // namespace detail
+
+}} // namespace cv::mlsd
