@@ -15,13 +15,14 @@ run() { echo "+ $*"; "$@" >/dev/null; }
 
 # README: the classic LSD demo image, two M-LSD models next to LSD and FLD.
 run "$b/compare_lsd" --models "$m/mlsd_320x320_tiny.onnx,$m/mlsd_512x512_large.onnx" --input "$img/building.jpg" \
-    --output "$out" --panel-height 240 --ext jpg --runs 1
+    --output "$out" --panel-height 240 --ext jpg --runs 15 --official
 rm -f "$out/summary.md"
 run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --output "$out/building_mlsd_512_large.jpg"
 
 # Tutorial: one knob at a time on home.jpg with 512 large.
 h="$img/home.jpg"
 run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --output "$out/home_default.jpg"
+run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --preset official --output "$out/home_official.jpg"
 run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --score 0.05 --output "$out/home_score_0.05.jpg"
 run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --score 0.3 --output "$out/home_score_0.3.jpg"
 run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --length-map 5 --output "$out/home_length_5.jpg"

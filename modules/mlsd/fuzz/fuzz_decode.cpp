@@ -1,5 +1,5 @@
 // libFuzzer target: cv::mlsd::decodeSegments and decodeSquares on arbitrary maps (NaN,
-// infinities, huge values) and settings. Segments must be finite, within the image when clipping
+// infinities, huge values) and settings, with an image to validate against where the sizes allow. Segments must be finite, within the image when clipping
 // is on, best first; squares have four corners and a score each.
 
 #include "opencv2/mlsd.hpp"
@@ -34,6 +34,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     params.clipToImage = flags & 1;
     params.refineEndpoints = (flags & 2) != 0;
     params.mergeDistance = (flags & 4) ? float(take<uint8_t>(p, n)) : 0.f;
+    params.validateSegments = (flags & 8) != 0;
+    params.fitToImage = (flags & 16) != 0;
+    const uint8_t angles = take<uint8_t>(p, n);
+    params.validationAngle = 0.5f + float(angles % 90);
+    params.mergeAngle = float(angles / 3 % 91);
+    params.nfaThreshold = float(int8_t(take<uint8_t>(p, n)));
+    const uint8_t pattern = take<uint8_t>(p, n);
     const cv::Size input(int(take<uint16_t>(p, n) % 2048) - 8, int(take<uint16_t>(p, n) % 2048) - 8);
     const cv::Size image(int(take<uint16_t>(p, n)) - 8, int(take<uint16_t>(p, n)) - 8);
 
@@ -46,7 +53,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     std::vector<float> scores;
     try
     {
-        cv::mlsd::decodeSegments(maps, input, image, params, lines, scores);
+        // An image to validate against: a bright line on a ramp, drawn from one byte.
+        cv::Mat gray;
+        if (image.width >= 1 && image.height >= 1 && image.width <= 600 && image.height <= 600 && (flags & 8))
+        {
+            gray.create(image, CV_8UC1);
+            for (int y = 0; y < gray.rows; y++)
+                for (int x = 0; x < gray.cols; x++)
+                    gray.at<uchar>(y, x) = uchar((x * (pattern & 7) + y * (pattern >> 5) + (std::abs(x - y - pattern) < 2 ? 200 : 0)) & 255);
+        }
+        cv::mlsd::decodeSegments(maps, input, image, params, lines, scores, gray);
     }
     catch (const cv::Exception&)
     {

@@ -138,25 +138,35 @@ TEST(Mlsd_Detector, clipping_keeps_segments_inside_the_image)
     }
 }
 
-// The default decode against the official one on a photograph: the stacks of near copies go, and
-// what is left the image supports. Params::official() is the official output unchanged.
+// The default decode against the official one on the shared photographs, every model: the
+// stacks of near copies go (cv::mlsd::countNearDuplicates, 3 degrees, 2 image px, 50% overlap).
 TEST(Mlsd_Detector, default_decode_gives_one_segment_per_line)
 {
-    Mat img = buildingImage();
-    for (const std::string key : {"320x320_tiny", "512x512_large"})
+    const char* names[] = {"building.jpg", "home.jpg", "sudoku.png", "box_in_scene.png", "board.jpg"};
+    for (const std::string& key : modelKeys())
     {
         const std::string model = findModel("mlsd_" + key + ".onnx");
-        std::vector<Vec4f> official, ours;
-        cv::mlsd::createLineSegmentDetector(model, Params::official())->detect(img, official);
-        Mat width, prec, nfa;
-        cv::mlsd::createLineSegmentDetector(model)->detect(img, ours, width, prec, nfa);
-        const int dupOfficial = cv::mlsd::countNearDuplicates(official), dupOurs = cv::mlsd::countNearDuplicates(ours);
-        std::printf("[ drop-in ] building.jpg %s: official %zu segments, %d near duplicates; default %zu, %d\n", key.c_str(),
-                    official.size(), dupOfficial, ours.size(), dupOurs);
-        EXPECT_LE(dupOurs, std::max(1, int(0.02 * ours.size()))) << key;
-        if (key == "512x512_large")
+        Ptr<cv::mlsd::LineSegmentDetector> official = cv::mlsd::createLineSegmentDetector(model, Params::official());
+        Ptr<cv::mlsd::LineSegmentDetector> ours = cv::mlsd::createLineSegmentDetector(model);
+        int nOfficial = 0, dupOfficial = 0, nOurs = 0, dupOurs = 0;
+        for (const char* name : names)
         {
-            EXPECT_GT(dupOfficial, int(0.05 * official.size())) << key;  // what the merging is for
+            const Mat img = imread(findDataFile(std::string("images/") + name), IMREAD_COLOR);
+            std::vector<Vec4f> a, b;
+            official->detect(img, a);
+            ours->detect(img, b);
+            nOfficial += int(a.size());
+            dupOfficial += cv::mlsd::countNearDuplicates(a);
+            nOurs += int(b.size());
+            dupOurs += cv::mlsd::countNearDuplicates(b);
+        }
+        std::printf("[ drop-in ] shared images, %s: official %d segments, %d near duplicates (%.1f%%); default %d, %d (%.1f%%)\n",
+                    key.c_str(), nOfficial, dupOfficial, 100.0 * dupOfficial / std::max(nOfficial, 1), nOurs, dupOurs,
+                    100.0 * dupOurs / std::max(nOurs, 1));
+        EXPECT_LE(dupOurs, std::max(1, int(0.02 * nOurs))) << key;
+        if (key.find("512") == 0)
+        {
+            EXPECT_GT(dupOfficial, int(0.05 * nOfficial)) << key;  // what the merging is for
         }
     }
 }

@@ -80,8 +80,8 @@ public:
 
     /** @brief Detection settings.
 
-    The default is the drop-in detector: the official pipeline's segments (score, length, top-K),
-    then these stages, in this order, each one switched by its fields:
+    The default is the drop-in detector: the official pipeline's segments (score > 0.10, top-K
+    200, but length > 20 input px instead of its 40), then these stages, in this order, each one switched by its fields:
     1. **validation** (#validateSegments): each segment is moved onto the edge its supporting pixels
        fit (#fitToImage), tested against the image a contrario, as LSD validates its own, and kept
        only when it is meaningful (-log10(NFA) > #nfaThreshold); this is also where detect()'s
@@ -103,14 +103,15 @@ public:
         //! @{
 
         /** Keep a centre only when its score (sigmoid of the centre map, 0..1) is strictly greater
-            than this. Official default 0.10. Range [0, 1]. */
+            than this. Default 0.10, as the official pipeline. Range [0, 1]. */
         CV_PROP_RW float scoreThreshold;
 
         /** Keep a segment only when it is strictly longer than this, measured in pixels of the
             network's S x S input (the image after resizing to the model's input size). The
             official pipeline thresholds the same length in output-map pixels, which are twice as
-            large: the official 20 map px is the default 40 here. On a square image of side N a
-            segment of L input px is L * N / S image px long. Range [0, inf). */
+            large: its 20 map px is 40 here (official()). The default, 20, keeps the shorter
+            segments that validation confirms (doc/accuracy.md: recall). On a square image of side
+            N a segment of L input px is L * N / S image px long. Range [0, inf). */
         CV_PROP_RW float lengthThreshold;
 
         /** How many centres, best first, are considered before the two thresholds are applied
