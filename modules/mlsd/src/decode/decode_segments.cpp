@@ -6,7 +6,7 @@
 // then the scaling to the image and the clipping. Validation comes before merging so that a
 // better-scoring segment the image does not support cannot take a supported one with it.
 
-#include "precomp.hpp"
+#include "../precomp.hpp"
 
 #include <limits>
 

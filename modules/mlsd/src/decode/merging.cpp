@@ -6,7 +6,7 @@
 // as a stack of near copies. The best-scoring member of such a stack is kept as it is: its end
 // points are better than an average of the stack's (an average pulls in the worse members' ends).
 
-#include "precomp.hpp"
+#include "../precomp.hpp"
 
 namespace cv {
 namespace mlsd {

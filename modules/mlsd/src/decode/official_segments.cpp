@@ -6,7 +6,7 @@
 // the graph before the NMS so every layout ends in the raw maps, and that whole decode happens
 // here. Params::official() stops after this stage (and the scaling to the image).
 
-#include "precomp.hpp"
+#include "../precomp.hpp"
 
 namespace cv {
 namespace mlsd {

@@ -6,7 +6,7 @@
 // official best box, so its arithmetic is followed where it changes the result (see each step),
 // in double as NumPy computes it, on the output map's grid.
 
-#include "precomp.hpp"
+#include "../precomp.hpp"
 
 #include <cfloat>
 #include <climits>

@@ -19,7 +19,7 @@
 // - It runs on the network's input image (the blob's RGB as gray, S x S), in the pixels the
 //   segments are predicted in: independent of the photo's size, and the resolution the network saw.
 
-#include "precomp.hpp"
+#include "../precomp.hpp"
 
 #include <limits>
 
