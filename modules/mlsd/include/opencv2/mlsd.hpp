@@ -236,13 +236,13 @@ public:
             no clipping. Its segments are the official ones to a small fraction of a pixel.
             @return the defaults with those thresholds, #validateSegments and #fitToImage false,
             #mergeDistance 0 and #clipToImage false. */
-        CV_WRAP static Params official();
+        static Params official();
 
         /** @brief The evaluation preset: official() with top-K 1000, score > 0, no length threshold.
             With these settings the official weights reproduce the paper's sAP figures; the
             display thresholds drop the low-score segments that recall needs.
             @return official() with those three fields changed. */
-        CV_WRAP static Params forEvaluation();
+        static Params forEvaluation();
 
         /** @brief The settings of ControlNet's "mlsd" annotator (lllyasviel/ControlNet
             `annotator/mlsd`, its defaults), on official(): score > 0.10, length > 0.1 output-map px (0.2 input px,
@@ -251,7 +251,7 @@ public:
             multiples of 64: set #inputSize to controlNetInputSize() of each image for that. Use it
             with `mlsd_512x512_large.onnx` and draw the result with drawLineMap().
             @return official() with those fields changed. */
-        CV_WRAP static Params forControlNet();
+        static Params forControlNet();
 
         /** @brief Reads the fields present in @p fn (names as the members); absent ones keep their value.
             @param fn a map node, e.g. `fs["params"]`; an empty node changes nothing. */

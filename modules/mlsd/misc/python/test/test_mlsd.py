@@ -27,10 +27,15 @@ def unmatched(a, b, tol=1.0):
 
 
 def official_params():
-    # A nested struct's static method: cv2.mlsd.LineSegmentDetector_Params_official (4.10's
-    # generator) or cv2.mlsd_LineSegmentDetector_Params_official (4.6's naming).
-    f = getattr(cv2.mlsd, "LineSegmentDetector_Params_official", None) or getattr(cv2, "mlsd_LineSegmentDetector_Params_official")
-    return f()
+    # Params::official() field by field: OpenCV's Python generator cannot wrap a static method of
+    # a nested struct (the generated code names the struct unqualified).
+    p = cv2.mlsd_LineSegmentDetector_Params()
+    p.lengthThreshold = 40
+    p.validateSegments = False
+    p.fitToImage = False
+    p.mergeDistance = 0
+    p.clipToImage = False
+    return p
 
 
 class MlsdTest(unittest.TestCase):
