@@ -62,7 +62,7 @@ class MlsdTest(unittest.TestCase):
         lsd = cv2.mlsd.createLineSegmentDetector(os.path.join(MODELS, "mlsd_512x512_large.onnx"), params)
         img = cv2.imread(os.path.join(DATA, "images", "building.jpg"))
         lines, width, prec, nfa = lsd.detect(img)
-        n = len(lines)
+        n = len(lines.reshape(-1, 4))
         self.assertGreater(n, 20)
         self.assertEqual(width.size, n)
         self.assertTrue((width >= 1).all())
@@ -112,7 +112,9 @@ class MlsdTest(unittest.TestCase):
         self.assertEqual(int16, 1)
         img = cv2.imread(os.path.join(DATA, "images", "building.jpg"))
         model = os.path.join(MODELS, "mlsd_320x320_tiny.onnx")
-        params = cv2.mlsd_LineSegmentDetector_Params()
+        # On the official decode: validation's decisions at its threshold can flip for a segment
+        # sitting on it, as the C++ parity test says.
+        params = official_params()
         params.precision = int16
         try:
             lsd = cv2.mlsd.createLineSegmentDetector(model, params)
@@ -120,7 +122,7 @@ class MlsdTest(unittest.TestCase):
             self.assertIn("VNNI", str(e))
             self.skipTest("PRECISION_INT16: no AVX-512 VNNI here")
         reduced = lsd.detect(img)[0].reshape(-1, 4)
-        full = cv2.mlsd.createLineSegmentDetector(model).detect(img)[0].reshape(-1, 4)
+        full = cv2.mlsd.createLineSegmentDetector(model, official_params()).detect(img)[0].reshape(-1, 4)
         print("cv2.mlsd: int16 %d segments, fp32 %d" % (len(reduced), len(full)))
         self.assertLessEqual(unmatched(full, reduced), max(1, len(full) // 33))
         self.assertLessEqual(unmatched(reduced, full), max(1, len(reduced) // 33))
