@@ -93,7 +93,7 @@ class MlsdTest(unittest.TestCase):
         model = os.path.join(MODELS, "mlsd_320x320_tiny.onnx")
         results = {}
         for k in kernels:
-            params = cv2.mlsd_LineSegmentDetector_Params()
+            params = official_params()
             params.fastConvolutionKernel = k
             results[k] = cv2.mlsd.createLineSegmentDetector(model, params).detect(img)[0].reshape(-1, 4)
         for k in kernels:
