@@ -33,9 +33,11 @@ echo "reliability: test suite under ASan + UBSan + LSan"
 # the parity test with the SSE kernels on every model and with the scalar kernel and the stock
 # layers on all but 320 tiny (minutes each under ASan: 512 tiny scalar alone took 225 s; every
 # kernel runs under it in the layer tests and the detector's every-kernel test, and the scalar
-# kernel and the stock layers in the 320 tiny parity case). CTest names end in "  # GetParam() = ...".
+# kernel and the stock layers in the 320 tiny parity case), and the LSD scenarios on all but 320
+# tiny (20 epochs of a 640x480 image each: minutes per case under ASan; the decode they exercise is
+# the same code for every model). CTest names end in "  # GetParam() = ...".
 ctest --test-dir "$build" --output-on-failure -j2 \
-  -E 'Mlsd_Eval|Mlsd_Memory|Mlsd_Install|Mlsd_Training|Mlsd_Doc|Parity.*_(SSE2|SSE3|SSE4_1)( |$)|Parity.*(512x512_tiny|large)_(scalar|stock)( |$)'
+  -E 'Mlsd_Eval|Mlsd_Memory|Mlsd_Install|Mlsd_Training|Mlsd_Doc|Parity.*_(SSE2|SSE3|SSE4_1)( |$)|Parity.*(512x512_tiny|large)_(scalar|stock)( |$)|LsdScenarios.*/(320x320_large|512x512_tiny|512x512_large)( |$)'
 
 corpus=$(mktemp -d); trap 'rm -rf "$corpus"' EXIT
 for t in model_loader decode; do
