@@ -23,6 +23,9 @@
 #include <set>
 #include <thread>
 #include <vector>
+#ifndef _WIN32
+#include <unistd.h>
+#endif
 
 namespace sample {
 
@@ -89,32 +92,43 @@ std::string imageOfLine(const std::string& line)
 }
 
 // Reads the JSON-lines file of an earlier run: the images it holds; a partial last line is cut off.
+// Line by line, as a large dataset's file can hold gigabytes; the cut is one truncate(), which a
+// kill cannot interrupt half-way, where rewriting the file could leave it empty.
 std::set<std::string> resumeJsonLines(const std::string& path)
 {
     std::set<std::string> done;
     std::ifstream in(path, std::ios::binary);
     if (!in)
         return done;
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    in.close();
-    const size_t complete = text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1;
-    size_t start = 0;
-    while (start < complete)
+    std::string line;
+    std::streamoff complete = 0;
+    while (std::getline(in, line) && !in.eof())  // eof: the last line has no '\n'
     {
-        const size_t end = text.find('\n', start);
-        const std::string image = imageOfLine(text.substr(start, end - start));
+        complete += std::streamoff(line.size()) + 1;
+        const std::string image = imageOfLine(line);
         if (!image.empty())
             done.insert(image);
-        start = end + 1;
     }
-    if (complete < text.size())
+    in.clear();
+    in.seekg(0, std::ios::end);
+    const std::streamoff size = in.tellg();
+    if (size > complete)
     {
-        std::fprintf(stderr, "%s: %s: dropping a partial last line (%zu bytes) left by an interrupted run\n",
-                     toolName().c_str(), path.c_str(), text.size() - complete);
+        std::fprintf(stderr, "%s: %s: dropping a partial last line (%lld bytes) left by an interrupted run\n",
+                     toolName().c_str(), path.c_str(), static_cast<long long>(size - complete));
+#ifdef _WIN32
+        in.seekg(0);
+        std::string text(static_cast<size_t>(complete), '\0');
+        in.read(&text[0], complete);
+        in.close();
         std::ofstream out(path, std::ios::binary | std::ios::trunc);
         out.write(text.data(), std::streamsize(complete));
-        if (!out)
+        if (!in || !out)
             die("cannot rewrite '" + path + "'");
+#else
+        if (::truncate(path.c_str(), off_t(complete)) != 0)
+            die("cannot cut the partial last line of '" + path + "'");
+#endif
     }
     return done;
 }
