@@ -10,7 +10,7 @@ target_compile_definitions(opencv_test_mlsd PRIVATE
   MLSD_TEST_DATA_DEFAULT="${MLSD_TEST_DATA_PATH}"
   MLSD_MODELS_DEFAULT="${MLSD_MODELS_DIR}")
 # Labels: `ctest -L unit` runs the module's own GoogleTest suite only; the other checks below are
-# labelled by what they exercise (samples, eval, doc, install, training).
+# labelled by what they exercise (samples, eval, doc, install, training, slurm).
 gtest_discover_tests(opencv_test_mlsd DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 if(TARGET mlsd_detect)
@@ -75,6 +75,15 @@ if(TARGET mlsd_scan)
                    $<TARGET_FILE:sample_check> ${MLSD_MODELS_DIR} ${MLSD_TEST_DATA_PATH})
 endif()
 
+# Folder mode as a Slurm job array (samples/slurm/) on a real one-node Slurm that the check starts
+# and stops (scripts/slurm_local.sh, as root): requeue mid-run, merge, resubmission.
+if(TARGET mlsd_detect)
+  add_test(NAME Mlsd_Slurm.array_job_requeue_and_merge
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_array_check.sh $<TARGET_FILE:mlsd_detect>
+                   $<TARGET_FILE:sample_check> ${MLSD_MODELS_DIR} ${MLSD_TEST_DATA_PATH} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(Mlsd_Slurm.array_job_requeue_and_merge PROPERTIES TIMEOUT 300)
+endif()
+
 # The API reference builds with warnings as errors (every public symbol documented).
 if(TARGET doc)
   add_test(NAME Mlsd_Doc.api_reference_builds_without_warnings
@@ -117,6 +126,8 @@ foreach(t IN LISTS mlsd_shell_tests)
     set(label install)
   elseif(group STREQUAL "Mlsd_Training")
     set(label training)
+  elseif(group STREQUAL "Mlsd_Slurm")
+    set(label slurm)
   endif()
   if(label)
     set_tests_properties(${t} PROPERTIES LABELS ${label} SKIP_RETURN_CODE 77)

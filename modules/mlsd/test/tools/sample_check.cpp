@@ -1,6 +1,7 @@
 // sample_check: small checks the samples' smoke tests need without any other tool.
 //   sample_check size FILE                     prints WIDTH HEIGHT
 //   sample_check image FILE WIDTH HEIGHT       FILE decodes, and is WIDTH x HEIGHT (-1: any)
+//   sample_check decode FILE...                every FILE decodes; prints how many
 //   sample_check video FILE WIDTH HEIGHT N     FILE opens with cv::VideoCapture and yields N frames of that size
 //   sample_check sequence OUTDIR W H IMG...    writes IMGs resized to W x H as OUTDIR/seq_00.png, seq_01.png, ...
 //   sample_check linemap FILE WIDTH HEIGHT     FILE is an 8-bit single-channel WIDTH x HEIGHT map of 0 and 255
@@ -40,6 +41,14 @@ int main(int argc, char** argv)
         const int w = std::atoi(argv[3]), h = std::atoi(argv[4]);
         if ((w >= 0 && m.cols != w) || (h >= 0 && m.rows != h))
             return fail(std::string(argv[2]) + " is " + std::to_string(m.cols) + "x" + std::to_string(m.rows));
+        return 0;
+    }
+    if (cmd == "decode" && argc >= 3)
+    {
+        for (int i = 2; i < argc; i++)
+            if (cv::imread(argv[i], cv::IMREAD_UNCHANGED).empty())
+                return fail(std::string("cannot decode ") + argv[i]);
+        std::printf("%d\n", argc - 2);
         return 0;
     }
     if (cmd == "linemap" && argc == 5)
@@ -86,5 +95,5 @@ int main(int argc, char** argv)
         }
         return 0;
     }
-    return fail("usage: sample_check image FILE W H | video FILE W H N | sequence OUTDIR W H IMG...");
+    return fail("usage: sample_check image FILE W H | decode FILE... | video FILE W H N | sequence OUTDIR W H IMG...");
 }
