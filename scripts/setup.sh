@@ -16,10 +16,12 @@ jobs=${JOBS:-$(nproc)}
 
 # Debian packages: the toolchain, OpenCV 4.6 (+ contrib for ximgproc), ONNX's protobuf classes,
 # GoogleTest, Google Benchmark, opencv-doc for the sample images, doxygen for the API reference,
-# and Debian's PyTorch stack for training/ (used through /usr/bin/python3).
+# Debian's PyTorch stack for training/ (used through /usr/bin/python3), and Slurm with munge for
+# the job-array test (scripts/slurm_local.sh starts its own daemons; none is configured here).
 pkgs=(build-essential cmake pkg-config libopencv-dev libopencv-contrib-dev libonnx-dev libprotobuf-dev
       protobuf-compiler libgtest-dev libbenchmark-dev opencv-doc doxygen
-      python3-torch python3-onnx python3-opencv python3-numpy python3-pytest)
+      python3-torch python3-onnx python3-opencv python3-numpy python3-pytest
+      slurmctld slurmd slurm-client munge)
 command -v npm >/dev/null || pkgs+=(npm)
 . scripts/lib/packages.sh
 install_missing_packages setup "${pkgs[@]}"

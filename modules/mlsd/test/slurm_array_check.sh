@@ -87,7 +87,7 @@ submit() {
 final() {  # job: its one final state, or fail
   wait_for "$1" '1 (COMPLETED|FAILED|CANCELLED|TIMEOUT|OUT_OF_MEMORY|NODE_FAIL)' 150
   [ "$(state "$1")" = "1 COMPLETED" ] ||
-    fail "job $1 ended $(state "$1"): $(cat "$out/slurm/merge.log" 2>/dev/null | tail -n 3)"
+    fail "job $1 ended $(state "$1") (array: $(state "$array")): $(tail -n 3 "$out/slurm/merge.log" 2>/dev/null)"
 }
 
 # First submission; task 1 requeued once it has written a few lines.
