@@ -26,6 +26,7 @@ model=$1 input=$2 output=$3
 shift 3
 [ -n "${SLURM_ARRAY_TASK_ID:-}" ] || die "not an array task (submit with sbatch --array=0-N)"
 if [ -n "${MLSD_SHARDS:-}" ]; then
+  [[ $MLSD_SHARDS =~ ^[1-9][0-9]*$ ]] || die "bad MLSD_SHARDS '$MLSD_SHARDS' (a positive integer)"
   n=$MLSD_SHARDS i=$SLURM_ARRAY_TASK_ID
 else
   n=$SLURM_ARRAY_TASK_COUNT i=$((SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN))
@@ -37,6 +38,7 @@ tool=${MLSD_DETECT:-mlsd_detect}
 command -v "$tool" >/dev/null || die "cannot run '$tool' (set MLSD_DETECT)"
 cpus=${SLURM_CPUS_PER_TASK:-1}
 jobs=${MLSD_JOBS:-$cpus}
+[[ $jobs =~ ^[1-9][0-9]*$ ]] || die "bad MLSD_JOBS '$jobs' (a positive integer)"
 threads=$((cpus / jobs > 0 ? cpus / jobs : 1))
 
 parts=$output/parts
