@@ -5,7 +5,8 @@
 # shared ones of scripts/folder_throughput.sh, four times; drawn PNG + line map + JSON line each);
 # then what the scheduler and a task cost beyond the images. Each run waits until the machine is
 # idle (others' work would skew it). Prints Markdown for doc/performance.md.
-#   scripts/slurm_throughput.sh [ROUNDS]      (as root, after scripts/setup.sh; default 3, median)
+#   scripts/slurm_throughput.sh [ROUNDS [MODEL...]]   (as root, after scripts/setup.sh; default 3 rounds,
+#                                                      median; the two models above)
 set -euo pipefail
 if [ "${1:-}" != --in-slurm ]; then
   repo=$(cd "$(dirname "$0")/.." && pwd)
@@ -16,10 +17,14 @@ if [ "${1:-}" != --in-slurm ]; then
     mkdir -p "$tmp/in/copy$k"
     cp "$data"/images/* "$data"/wireframe49/images/* "$tmp/in/copy$k/"
   done
-  "$repo/scripts/slurm_local.sh" "$0" --in-slurm "$repo" "$tmp" "$rounds" | grep -v '^submit.sh: '
+  shift $(($# > 0 ? 1 : 0))
+  "$repo/scripts/slurm_local.sh" "$0" --in-slurm "$repo" "$tmp" "$rounds" "$@" | grep -v '^submit.sh: '
   exit "${PIPESTATUS[0]}"
 fi
 repo=$2 tmp=$3 rounds=$4
+shift 4
+list=("$@")
+[ ${#list[@]} -gt 0 ] || list=(mlsd_320x320_tiny.onnx mlsd_512x512_large.onnx)
 cli=$(realpath "${BUILD_DIR:-$repo/build}/samples/mlsd_detect")
 models=$(realpath "${MLSD_MODELS_DIR:-$repo/models}")
 export MLSD_DETECT=$cli
@@ -64,7 +69,7 @@ echo
 echo "| model | 1 task x 1 CPU | 1 task x 2 CPUs | 2 tasks x 1 CPU | per core (2 tasks) |"
 echo "|---|---|---|---|---|"
 declare -A again
-for m in mlsd_320x320_tiny.onnx mlsd_512x512_large.onnx; do
+for m in "${list[@]}"; do
   a=() b=() c=() r=()
   for _ in $(seq "$rounds"); do  # alternated, so that drift on a shared machine hits all alike
     a+=("$(run "$m" 1 1)"); b+=("$(run "$m" 1 2)"); c+=("$(run "$m" 2 1)")
@@ -88,6 +93,6 @@ done
 st=$(printf '%s\n' "${t[@]}" | median)
 echo
 echo "- an array of 20 empty tasks (\`true\`), 2 at a time: $st s, $(awk -v s="$st" 'BEGIN { printf "%.2f", s / 10 }') s per task and slot"
-for m in mlsd_320x320_tiny.onnx mlsd_512x512_large.onnx; do
+for m in "${list[@]}"; do
   echo "- 2 tasks x 1 CPU + merge with every image already done (${m%.onnx}: model loading, listing $n files, reading its part): ${again[$m]} s"
 done
