@@ -128,7 +128,7 @@ if [ "$build_only" = 0 ]; then
   parity='ReleasedModels/Mlsd_Parity.*/320x320_tiny_*:ReleasedModels/Mlsd_Parity.*/512x512_tiny_NEON'
   slow='*_160x160_*:*_161x163_*:*_162x160_*:Mlsd_FastConvolution.detector_gives_the_same_segments_with_every_kernel'
   slow+=':Mlsd_Squares.best_square_matches_official_pred_squares_on_shared_images:Mlsd_Detector.clipping_keeps_segments_inside_the_image'
-  slow+=':Mlsd_HostileImage.tiny_and_huge_images_give_valid_lines'
+  slow+=':Mlsd_HostileImage.tiny_and_huge_images_give_valid_lines:Mlsd_Detector.default_decode_gives_one_segment_per_line'
   t1=$(date +%s)
   OPENCV_TEST_REQUIRE_DATA=${OPENCV_TEST_REQUIRE_DATA:-0} MLSD_TEST_DATA_PATH="$data" MLSD_MODELS_DIR="$models" \
     "${run[@]}" "$build/modules/mlsd/test/opencv_test_mlsd" --gtest_filter="$unit:$conv:$parity-$slow"
