@@ -156,6 +156,15 @@ Support support(const Mat& gray, const Vec4f& line, double p, double cosTol, dou
         {
             n += valid[j1];
             k += int(aligned[j1].size());
+            if (!(k > n * p))
+                continue;  // the tail is about 1/2 or more: never meaningful, never the best
+            // The tail is at least P[X = k] >= exp(-n D(k/n || p)) / (n + 1) (the method of
+            // types), which bounds what this rectangle can reach: the exact tail, which costs
+            // lgamma and a series, is needed only where that bound beats the best so far.
+            const double q = double(k) / n;
+            const double d = q * std::log(q / p) + (q < 1 ? (1 - q) * std::log((1 - q) / (1 - p)) : 0.0);
+            if (-logTests + (n * d) / std::log(10.0) + std::log10(n + 1.0) <= r.logNfa)
+                continue;
             const float logNfa = float(-(logTests + log10BinomialTail(n, k, p)));
             if (logNfa > r.logNfa)
             {
