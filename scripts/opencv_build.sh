@@ -14,8 +14,9 @@
 # install in build-<version>/ (their RUNPATH names that OpenCV: build-4.10/samples/mlsd_detect
 # runs as it is) and, unless --no-tests, the test suite runs there, but the training tests (they
 # do not touch OpenCV), the dataset evaluations (the parity test checks the same lines in
-# seconds) and the Slurm job array (its scripts do not touch OpenCV; folder mode's resume is
-# checked here by Mlsd_UseCases.folder).
+# seconds), the Slurm job array (its scripts do not touch OpenCV; folder mode's resume is
+# checked here by Mlsd_UseCases.folder) and the LSD scenarios (the contrib check just ran them
+# against this OpenCV).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 cd "$repo"
@@ -117,6 +118,6 @@ grep -q "$prefix/lib.*/libopencv_core" < <(ldd "$build/samples/mlsd_detect") ||
 echo "opencv_build: module built against OpenCV $upstream in build-$version ($(( $(date +%s) - t0 )) s)"
 
 if [ "$tests" = 1 ]; then
-  ctest --test-dir "$build" --output-on-failure -j2 -E 'Mlsd_Training|Mlsd_Eval|Mlsd_Slurm'
+  ctest --test-dir "$build" --output-on-failure -j2 -E 'Mlsd_Training|Mlsd_Eval|Mlsd_Slurm|LsdScenarios'
 fi
 echo "opencv_build: done in $(( $(date +%s) - t0 )) s"
