@@ -138,7 +138,8 @@ int main(int argc, char** argv)
     bool refine = false, aspect = false;
     std::string precision = "fp32", clip, validate, fit;
     int size = 0;
-    double merge = -1, mergeAngle = -1, mergeOverlap = -1, validationAngle = -1, nfa = -1e30;
+    double merge = -1, mergeAngle = -1, mergeOverlap = -1, validationAngle = -1, nfa = 0;
+    bool nfaGiven = false;
     sample::Args args(argc, argv);
     while (args.next())
     {
@@ -154,7 +155,7 @@ int main(int argc, char** argv)
         else if (a == "--validate") validate = args.value();
         else if (a == "--fit") fit = args.value();
         else if (a == "--validation-angle") validationAngle = args.number();
-        else if (a == "--nfa") nfa = args.number();
+        else if (a == "--nfa") { nfa = args.number(); nfaGiven = true; }
         else if (a == "--merge") merge = args.number();
         else if (a == "--merge-angle") mergeAngle = args.number();
         else if (a == "--merge-overlap") mergeOverlap = args.number();
@@ -244,7 +245,7 @@ int main(int argc, char** argv)
                 if (!validate.empty()) p.validateSegments = onOff(validate, "--validate");
                 if (!fit.empty()) p.fitToImage = onOff(fit, "--fit");
                 if (validationAngle >= 0) p.validationAngle = float(validationAngle);
-                if (nfa > -1e29) p.nfaThreshold = float(nfa);
+                if (nfaGiven) p.nfaThreshold = float(nfa);
                 if (merge >= 0) p.mergeDistance = float(merge);
                 if (mergeAngle >= 0) p.mergeAngle = float(mergeAngle);
                 if (mergeOverlap >= 0) p.mergeOverlap = float(mergeOverlap);

@@ -241,7 +241,7 @@ private:
         Size inputSize;
         Mat maps = forward(image, inputSize);
         Mat gray;
-        if (measure || params.validateSegments || params.fitToImage)
+        if (measure || detail::decodeReadsImage(params))
             gray = detail::validationImage(blob);
         detail::decodeStages(maps, gray.empty() ? nullptr : &gray, inputSize, image.size(), params, segments);
         return float(detail::alignmentProbability(params.validationAngle));

@@ -56,17 +56,18 @@ namespace detail {
 // The decoding fields only: decodeSegments never reads the engine's (input size, backend, ...).
 void checkDecodeParams(const LineSegmentDetector::Params& p)
 {
-    const float inf = std::numeric_limits<float>::max();
+    // Finite fields: the largest float as a bound refuses infinities and NaN alike.
+    const float maxFloat = std::numeric_limits<float>::max();
     checkRange(p.scoreThreshold, 0.f, 1.f, "scoreThreshold");
-    checkRange(p.lengthThreshold, 0.f, inf, "lengthThreshold");
+    checkRange(p.lengthThreshold, 0.f, maxFloat, "lengthThreshold");
     if (p.topK < 1 || p.topK > 100000)
         CV_Error(Error::StsOutOfRange, "mlsd: Params::topK must be in [1, 100000], got " + std::to_string(p.topK));
     checkRange(p.mergeAngle, 0.f, 90.f, "mergeAngle");
-    checkRange(p.mergeDistance, 0.f, inf, "mergeDistance");
+    checkRange(p.mergeDistance, 0.f, maxFloat, "mergeDistance");
     checkRange(p.mergeOverlap, 0.f, 1.f, "mergeOverlap");
     // Above 90 degrees every gradient is "aligned" and the test means nothing.
     checkRange(p.validationAngle, 0.5f, 89.5f, "validationAngle");
-    checkRange(p.nfaThreshold, -inf, inf, "nfaThreshold");
+    checkRange(p.nfaThreshold, -maxFloat, maxFloat, "nfaThreshold");
 }
 
 void decodeStages(const Mat& maps, const Mat* gray, Size inputSize, Size imageSize, const LineSegmentDetector::Params& p,
@@ -76,7 +77,7 @@ void decodeStages(const Mat& maps, const Mat* gray, Size inputSize, Size imageSi
     if (gray)
     {
         CV_Assert(gray->type() == CV_32F && gray->size() == inputSize);
-        validateSegments(*gray, segments, p, p.validateSegments);
+        validateSegments(*gray, segments, p);
     }
     if (p.mergeDistance > 0.f)
         mergeNearDuplicates(segments, p);
@@ -117,7 +118,7 @@ void decodeSegments(InputArray _maps, Size inputSize, Size imageSize, const Line
         CV_Error(Error::StsBadArg, "mlsd: decodeSegments needs positive input and image sizes");
 
     Mat gray;
-    if (!image.empty() && (params.validateSegments || params.fitToImage))
+    if (!image.empty() && detail::decodeReadsImage(params))
     {
         if (image.size() != imageSize)
             CV_Error(Error::StsBadArg, "mlsd: decodeSegments: the image's size differs from imageSize");

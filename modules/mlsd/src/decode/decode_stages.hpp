@@ -65,10 +65,13 @@ CV_EXPORTS double alignmentProbability(float angleDegrees);
 //! validation.cpp: measures each segment's support in @p gray (validationImage(), the pixels the
 //! segments are in), best first: fills Segment::width and Segment::logNfa; with
 //! Params::fitToImage, first moves it onto the line its aligned pixels fit where that is better
-//! supported. With @p drop, keeps only the segments with logNfa > Params::nfaThreshold, each
-//! measured on the pixels that the segments kept before it do not already use.
-CV_EXPORTS void validateSegments(const Mat& gray, std::vector<Segment>& segments, const LineSegmentDetector::Params& params,
-                                 bool drop);
+//! supported. With Params::validateSegments, keeps only the segments with logNfa >
+//! Params::nfaThreshold, each measured on the pixels that the segments kept before it do not
+//! already use; without it, measures (and fits) only.
+CV_EXPORTS void validateSegments(const Mat& gray, std::vector<Segment>& segments, const LineSegmentDetector::Params& params);
+
+//! Whether the decode stages that @p p enables read the image (validation or the fit).
+inline bool decodeReadsImage(const LineSegmentDetector::Params& p) { return p.validateSegments || p.fitToImage; }
 
 //! merging.cpp: whether @p weaker lies along @p better: directions within @p angleDegrees, both
 //! end points of @p weaker within @p distance of the line through @p better, and their projections

@@ -189,8 +189,9 @@ Support support(const Mat& gray, const Vec4f& line, double p, double cosTol, dou
 
 } // namespace
 
-void validateSegments(const Mat& gray, std::vector<Segment>& segments, const LineSegmentDetector::Params& params, bool drop)
+void validateSegments(const Mat& gray, std::vector<Segment>& segments, const LineSegmentDetector::Params& params)
 {
+    const bool drop = params.validateSegments;
     CV_Assert(gray.type() == CV_32F && gray.isContinuous() && gray.rows >= 2 && gray.cols >= 2);
     const double p = alignmentProbability(params.validationAngle);
     const double cosTol = std::cos(params.validationAngle * CV_PI / 180.0);
