@@ -33,9 +33,10 @@ if [ "${1:-}" != --in-slurm ]; then
   [ "$readable" -ge 200 ] || fail "only $readable images made"
 
   daemons() {  # running (not zombie) Slurm and munge processes
-    local d p
+    local d p s
     for d in slurmctld slurmd munged slurmstepd; do
-      for p in $(pgrep -x "$d"); do [[ $(ps -o stat= -p "$p") == Z* ]] || echo "$p"; done
+      # One that ends between pgrep and ps has no state left: gone, not running.
+      for p in $(pgrep -x "$d"); do s=$(ps -o stat= -p "$p"); [ -z "$s" ] || [[ $s == Z* ]] || echo "$p"; done
     done | sort
   }
   foreign=$(daemons)
@@ -57,7 +58,10 @@ if [ "${1:-}" != --in-slurm ]; then
   [ ! -e "$dir" ] || fail "slurm_local.sh left $dir"
   left=$(pgrep -af -- "$dir" || true)
   [ -z "$left" ] || fail "processes of the local Slurm remain: $left"
-  [ "$(daemons)" = "$foreign" ] || fail "Slurm daemons remain: $(daemons | xargs -r ps -o pid=,args= -p)"
+  # A slurmstepd that outlives slurmd is reparented and ends on its own a moment later: 10 s for it.
+  for _ in $(seq 1 20); do [ "$(daemons)" = "$foreign" ] && break; sleep 0.5; done
+  remain=$(comm -13 <(echo "$foreign") <(daemons))
+  [ -z "$remain" ] || fail "Slurm daemons remain: $(echo "$remain" | xargs -r ps -o pid=,args= -p)"
   echo "PASS: $(cat "$work/summary"); Slurm started, used and stopped in $(($(date +%s) - start)) s, no daemon left"
   exit 0
 fi
