@@ -48,6 +48,60 @@ bool endsWith(const std::string& s, const std::string& tail)
     return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
+// The size a JPEG declares in its frame header (SOF0-SOF15 but DHT, JPG and DAC), without
+// decoding it; an empty size where @p bytes are no JPEG or the header is cut short.
+cv::Size jpegSize(const std::vector<uchar>& bytes)
+{
+    if (bytes.size() < 4 || bytes[0] != 0xFF || bytes[1] != 0xD8)
+        return cv::Size();
+    for (size_t i = 2; i + 9 < bytes.size();)
+    {
+        if (bytes[i] != 0xFF)
+            return cv::Size();
+        const uchar marker = bytes[i + 1];
+        if (marker == 0xFF)  // fill byte
+        {
+            i++;
+            continue;
+        }
+        const size_t length = size_t(bytes[i + 2]) << 8 | bytes[i + 3];
+        if (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC)
+            return cv::Size(bytes[i + 7] << 8 | bytes[i + 8], bytes[i + 5] << 8 | bytes[i + 6]);
+        if (marker == 0xD9 || marker == 0xDA || length < 2)  // end of image, start of scan: no frame before
+            return cv::Size();
+        i += 2 + length;
+    }
+    return cv::Size();
+}
+
+// Reads the image at @p path. With @p reduce, a JPEG whose sides are at least 2, 4 or 8 times
+// those of the network input it will be shrunk to (@p input, or with @p keepAspect its longer
+// side) is decoded at that fraction (IMREAD_REDUCED_COLOR_*), and @p fullSize says the size it
+// has; otherwise fullSize is the image's size.
+cv::Mat readImage(const std::string& path, bool reduce, cv::Size input, bool keepAspect, cv::Size& fullSize)
+{
+    if (!reduce || !(endsWith(path, ".jpg") || endsWith(path, ".jpeg") || endsWith(path, ".JPG") || endsWith(path, ".JPEG")))
+    {
+        cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+        fullSize = image.size();
+        return image;
+    }
+    std::ifstream f(path, std::ios::binary);
+    const std::vector<uchar> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    const cv::Size full = jpegSize(bytes);
+    int flag = cv::IMREAD_COLOR;
+    if (!full.empty() && !input.empty())
+    {
+        const double ratio = keepAspect ? double(std::max(full.width, full.height)) / std::max(input.width, input.height)
+                                        : std::min(double(full.width) / input.width, double(full.height) / input.height);
+        flag = ratio >= 8 ? cv::IMREAD_REDUCED_COLOR_8 : ratio >= 4 ? cv::IMREAD_REDUCED_COLOR_4
+             : ratio >= 2 ? cv::IMREAD_REDUCED_COLOR_2 : cv::IMREAD_COLOR;
+    }
+    cv::Mat image = bytes.empty() ? cv::Mat() : cv::imdecode(bytes, flag);
+    fullSize = flag == cv::IMREAD_COLOR || image.empty() ? image.size() : full;
+    return image;
+}
+
 // Writes @p bytes to @p path through a temporary file in the same folder and a rename.
 bool writeAtomically(const std::string& path, const std::vector<uchar>& bytes)
 {
@@ -253,7 +307,10 @@ int runFolder(const FolderJob& job)
         {
             const std::string& rel = todo[k];
             const std::string path = cv::utils::fs::join(job.inputDir, rel);
-            cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+            cv::Size fullSize;
+            const cv::Size input = job.controlNetSize ? cv::Size()
+                                 : params.inputSize.empty() ? lsd->getInputSize() : params.inputSize;
+            cv::Mat image = readImage(path, job.reducedDecode, input, params.keepAspectRatio, fullSize);
             if (image.empty())
             {
                 std::lock_guard<std::mutex> lock(outMutex);
@@ -276,6 +333,19 @@ int runFolder(const FolderJob& job)
                 std::vector<float> squareScores;
                 if (job.squares)
                     lsd->detectSquares(image, squares, squareScores);
+                // A reduced decode: the drawn image stays at the decoded size, the lines, squares,
+                // line map and JSON are the full image's.
+                const float fx = float(fullSize.width) / image.cols, fy = float(fullSize.height) / image.rows;
+                std::vector<cv::Vec4f> fullLines = lines;
+                std::vector<std::vector<cv::Point>> fullSquares = squares;
+                if (fullSize != image.size())
+                {
+                    for (cv::Vec4f& l : fullLines)
+                        l = cv::Vec4f(l[0] * fx, l[1] * fy, l[2] * fx, l[3] * fy);
+                    for (std::vector<cv::Point>& q : fullSquares)
+                        for (cv::Point& c : q)
+                            c = cv::Point(cvRound(c.x * fx), cvRound(c.y * fy));
+                }
 
                 const std::vector<std::string> outs = outputsOf(rel);
                 size_t o = 0;
@@ -293,7 +363,7 @@ int runFolder(const FolderJob& job)
                 if (job.lineMap)
                 {
                     cv::Mat map;
-                    cv::mlsd::drawLineMap(image.size(), lines, map);
+                    cv::mlsd::drawLineMap(fullSize, fullLines, map);
                     cv::imencode(".png", map, bytes);
                     cv::utils::fs::createDirectories(cv::utils::fs::getParent(outs[o]));
                     if (!writeAtomically(outs[o++], bytes))
@@ -301,10 +371,10 @@ int runFolder(const FolderJob& job)
                 }
                 if (jsonl && !done.count(rel))
                 {
-                    line = "{\"image\": " + jsonString(rel) + ", \"width\": " + std::to_string(image.cols) +
-                           ", \"height\": " + std::to_string(image.rows) + ", " + linesJson(lines, scores, true);
+                    line = "{\"image\": " + jsonString(rel) + ", \"width\": " + std::to_string(fullSize.width) +
+                           ", \"height\": " + std::to_string(fullSize.height) + ", " + linesJson(fullLines, scores, true);
                     if (job.squares)
-                        line += ", " + squaresJson(squares, squareScores);
+                        line += ", " + squaresJson(fullSquares, squareScores);
                     line += "}\n";
                 }
             }

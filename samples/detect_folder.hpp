@@ -21,6 +21,7 @@ struct FolderJob
     bool lineMap = false;            //!< write <rel>.linemap.png (cv::mlsd::drawLineMap)
     bool squares = false;            //!< also the box mode: its best square drawn, all in the JSON line
     bool controlNetSize = false;     //!< each image's input size from cv::mlsd::controlNetInputSize
+    bool reducedDecode = false;      //!< JPEGs at least 2x/4x/8x the network input decoded at 1/2, 1/4, 1/8
     cv::mlsd::LineSegmentDetector::Params params;
 };
 

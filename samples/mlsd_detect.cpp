@@ -38,7 +38,8 @@ const char* kUsage =
     "                   [--topk K] [--no-clip] [--size S] [--aspect] [--repeat N] [--threads T] [--kernel K]\n"
     "                   [--precision fp32|int16]\n"
     "       mlsd_detect --model M.onnx --input DIR --output DIR [--jobs N] [--shard i/n]\n"
-    "                   [--json-lines out.jsonl] [--line-map] [--no-draw] [--squares] [other flags as above]\n"
+    "                   [--json-lines out.jsonl] [--line-map] [--no-draw] [--reduced-decode] [--squares]\n"
+    "                   [other flags as above]\n"
     "  --model M     M-LSD ONNX model (e.g. models/mlsd_512x512_large.onnx)\n"
     "  --input IMG   image to read (default: OpenCV's building.jpg from Debian's opencv-doc), or a folder\n"
     "  --output P    write the image with the segments (and the best square) drawn (PNG, JPEG, ...)\n"
@@ -73,6 +74,9 @@ const char* kUsageFolder =
     "  --shard i/n   only every n-th image from the i-th (0 <= i < n), for splitting a dataset across machines\n"
     "  --json-lines J  append {\"image\": rel, \"width\", \"height\", \"lines\", \"scores\"} per image\n"
     "  --line-map    write line maps; --no-draw: no drawn images\n"
+    "  --reduced-decode  decode a JPEG at 1/2, 1/4 or 1/8 (IMREAD_REDUCED_*) when its sides are at least\n"
+    "                2, 4 or 8 times the network input's; lines, line maps and JSON stay in the full image's\n"
+    "                pixels, the drawn image is the decoded one. Lossy: doc/performance.md has its effect\n"
     "  A rerun with the same flags resumes: complete images are skipped, nothing is written twice.\n";
 
 // The kernel detect() runs with @p p, as --repeat reports it.
@@ -109,7 +113,7 @@ int main(int argc, char** argv)
     std::string model, input = kDefaultImage, output, json, lineMap, preset, kernel, precision;
     cv::mlsd::LineSegmentDetector::Params params;
     int repeat = 0, threads = -1, topSquares = 0;
-    bool lineMapFlag = false, noDraw = false, squaresMode = false;
+    bool lineMapFlag = false, noDraw = false, squaresMode = false, reducedDecode = false;
     sample::FolderJob folder;
     // Flags that change the defaults are applied after the preset, whatever their order.
     std::vector<std::pair<std::string, double>> overrides;
@@ -126,6 +130,7 @@ int main(int argc, char** argv)
         else if (a == "--shard") parseShard(args.value(), folder.shardIndex, folder.shardCount);
         else if (a == "--json-lines") folder.jsonLines = args.value();
         else if (a == "--no-draw") noDraw = true;
+        else if (a == "--reduced-decode") reducedDecode = true;
         else if (a == "--input") input = args.value();
         else if (a == "--output") output = args.value();
         else if (a == "--json") json = args.value();
@@ -195,6 +200,7 @@ int main(int argc, char** argv)
         folder.lineMap = lineMapFlag;
         folder.squares = squaresMode;
         folder.controlNetSize = controlNetSize;
+        folder.reducedDecode = reducedDecode;
         folder.params = params;
         try
         {
@@ -211,8 +217,8 @@ int main(int argc, char** argv)
     }
     if (lineMapFlag)
         die("--line-map needs a file name for one image (see --help)", 2);
-    if (folder.jobs != 1 || folder.shardCount != 1 || !folder.jsonLines.empty() || noDraw)
-        die("--jobs, --shard, --json-lines and --no-draw need a folder as --input", 2);
+    if (folder.jobs != 1 || folder.shardCount != 1 || !folder.jsonLines.empty() || noDraw || reducedDecode)
+        die("--jobs, --shard, --json-lines, --no-draw and --reduced-decode need a folder as --input", 2);
 
     try
     {

@@ -1,5 +1,6 @@
-// Benchmarks (Google Benchmark): detect() end to end per model on building.jpg, and its parts
-// (pre-processing, network, decode), at 1 and 2 threads.
+// Benchmarks (Google Benchmark): detect() end to end per model on building.jpg and on a
+// 12-megapixel copy of it, and its parts (pre-processing, against the official order too;
+// network; decode), at 1 and 2 threads.
 //   build/tools/bench_mlsd [--benchmark_filter=...]
 // Models from $MLSD_MODELS_DIR (default: the build's models folder), image from $MLSD_IMAGE
 // (default: Debian opencv-doc's building.jpg).
@@ -40,27 +41,64 @@ const cv::Mat& image()
     return img;
 }
 
-// args: model index, threads
+// A 12-megapixel photograph's size (4000x3000, as phones and document scanners produce), made
+// from the benchmark image: what its pre-processing costs against the network's.
+const cv::Mat& photo()
+{
+    static cv::Mat img = [] {
+        cv::Mat m;
+        cv::resize(image(), m, cv::Size(4000, 3000), 0, 0, cv::INTER_CUBIC);
+        return m;
+    }();
+    return img;
+}
+
+const cv::Mat& imageArg(int64_t photoArg) { return photoArg ? photo() : image(); }
+
+// args: model index, threads, image (0: the benchmark image, 1: its 12-megapixel copy)
 void BM_Detect(benchmark::State& state)
 {
     cv::setNumThreads(int(state.range(1)));
     cv::Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(modelPath(int(state.range(0))));
+    const cv::Mat& img = imageArg(state.range(2));
     std::vector<cv::Vec4f> lines;
-    lsd->detect(image(), lines);
+    lsd->detect(img, lines);
     for (auto _ : state)
-        lsd->detect(image(), lines);
-    state.SetLabel(kModels[state.range(0)]);
+        lsd->detect(img, lines);
+    state.SetLabel(std::string(kModels[state.range(0)]) + (state.range(2) ? " 4000x3000" : ""));
     state.counters["segments"] = double(lines.size());
 }
 
+// The official pred_lines() order, spelled out: the colour swap on the full image, then
+// cv::resize, then the planes. What makeInputBlob did before it resized first.
+void officialOrderBlob(const cv::Mat& img, cv::Size size, cv::Mat& blob)
+{
+    cv::Mat rgb, resized;
+    cv::cvtColor(img, rgb, cv::COLOR_BGR2RGB);
+    cv::resize(rgb, resized, size, 0, 0, cv::INTER_AREA);
+    blob.create(4, std::vector<int>{1, 4, size.height, size.width}.data(), CV_32F);
+    std::vector<cv::Mat> u8;
+    cv::split(resized, u8);
+    for (int c = 0; c < 3; c++)
+        u8[c].convertTo(cv::Mat(size, CV_32F, blob.ptr<float>(0, c)), CV_32F);
+    cv::Mat(size, CV_32F, blob.ptr<float>(0, 3)).setTo(1.0);
+}
+
+// args: model index (its input size), threads, image (as BM_Detect), order (0: makeInputBlob,
+// 1: the official order above)
 void BM_Preprocess(benchmark::State& state)
 {
     cv::setNumThreads(int(state.range(1)));
     const int S = state.range(0) < 2 ? 320 : 512;
+    const cv::Mat& img = imageArg(state.range(2));
     cv::Mat blob;
     for (auto _ : state)
-        cv::mlsd::detail::makeInputBlob(image(), cv::Size(S, S), 4, blob);
-    state.SetLabel(std::to_string(S) + "x" + std::to_string(S));
+        if (state.range(3))
+            officialOrderBlob(img, cv::Size(S, S), blob);
+        else
+            cv::mlsd::detail::makeInputBlob(img, cv::Size(S, S), 4, blob);
+    state.SetLabel(std::to_string(S) + "x" + std::to_string(S) + (state.range(2) ? " from 4000x3000" : "") +
+                   (state.range(3) ? " official order" : ""));
 }
 
 // A loaded network with its input blob, for the benchmarks of the parts: as detect() runs it
@@ -136,12 +174,21 @@ void allModels(benchmark::internal::Benchmark* b)
     b->ArgNames({"model", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime();
 }
 
+void allModelsBothImages(benchmark::internal::Benchmark* b)
+{
+    for (int m = 0; m < 4; m++)
+        for (int t : {1, 2})
+            for (int photo : {0, 1})
+                b->Args({m, t, photo});
+    b->ArgNames({"model", "threads", "photo"})->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
 } // namespace
 
-BENCHMARK(BM_Detect)->Apply(allModels);
+BENCHMARK(BM_Detect)->Apply(allModelsBothImages);
 BENCHMARK(BM_Network)->Apply(allModels);
 BENCHMARK(BM_NetworkStock)->Apply(allModels);
-BENCHMARK(BM_Preprocess)->Args({0, 1})->Args({0, 2})->Args({2, 1})->Args({2, 2})->ArgNames({"model", "threads"})
+BENCHMARK(BM_Preprocess)->ArgsProduct({{0, 2}, {1, 2}, {0, 1}, {0, 1}})->ArgNames({"model", "threads", "photo", "official"})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Decode)->Args({0, 1})->Args({2, 1})->ArgNames({"model", "threads"})->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -6,6 +6,9 @@ set(the_description "M-LSD: deep line segment detection through cv::dnn")
 # cmake/mlsd_dispatch.cmake standalone. The INT16 kernel (fast_convolution_int16.simd.hpp) needs
 # VNNI: its one build is AVX512_ICL (inside an OpenCV tree, where OpenCV's CPU_DISPATCH has it).
 set(mlsd_dispatch_modes SSE4_1 AVX2 AVX512_SKX)
+# The pre-processing's area resize (src/area_resize.simd.hpp): the wider the vector, the more
+# source rows at once.
+set(mlsd_area_resize_modes AVX2 AVX512_SKX)
 
 if(COMMAND ocv_define_module)
   # Built inside an OpenCV source tree (OPENCV_EXTRA_MODULES_PATH=<repo>/modules), as
@@ -20,6 +23,7 @@ if(COMMAND ocv_define_module)
   endif()
   ocv_add_dispatched_file(layers/fast_convolution ${mlsd_dispatch_modes})
   ocv_add_dispatched_file(layers/fast_convolution_int16 AVX512_ICL)
+  ocv_add_dispatched_file(area_resize ${mlsd_area_resize_modes})
   ocv_add_module(mlsd opencv_core opencv_imgproc opencv_dnn OPTIONAL opencv_imgcodecs WRAP python)
   ocv_glob_module_sources()
   ocv_module_include_directories()
@@ -48,6 +52,7 @@ mlsd_add_dispatched_file(mlsd layers/fast_convolution
   DISPATCHER src/layers/fast_convolution_kernels.cpp MODES ${mlsd_dispatch_modes})
 mlsd_add_dispatched_file(mlsd layers/fast_convolution_int16
   DISPATCHER src/layers/fast_convolution_kernels.cpp MODES AVX512_ICL)
+mlsd_add_dispatched_file(mlsd area_resize DISPATCHER src/area_resize.cpp MODES ${mlsd_area_resize_modes})
 target_include_directories(mlsd
   PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -10,6 +10,7 @@
 //   graph/onnx_graph.cpp         the ONNX graph helpers those use
 //   layers/fast_convolution_layer.cpp  the custom cv::dnn layer for the dense convolutions
 //   preprocessing.cpp            image -> network input blob
+//   area_resize.cpp              its INTER_AREA resize for photographs, straight into the blob
 //   decode/                      network output maps -> segments and boxes (decode/decode_stages.hpp:
 //                                the official segments, validation, merging, the box mode)
 //   line_map.cpp                 segments -> ControlNet line maps (public: cv::mlsd::drawLineMap)
@@ -86,6 +87,12 @@ CV_EXPORTS Size networkInputSize(Size modelSize, const LineSegmentDetector::Para
 //! Image (CV_8UC1/3/4, any size) -> float blob [1, channels, inputSize.height, inputSize.width],
 //! RGB(+ones) in 0..255, resized with INTER_AREA like the official pipeline.
 CV_EXPORTS void makeInputBlob(InputArray image, Size inputSize, int channels, Mat& blob);
+
+//! area_resize.cpp: cv::resize(image, dst, dsize, 0, 0, INTER_AREA) for an 8-bit 1-, 3- or 4-channel
+//! image shrunk by fractional factors, bit for bit, written as floats into three planes of
+//! dsize (RGB: BGR(A) channel c into plane 2 - c, gray into all three). Returns false, having
+//! written nothing, for any other case (enlarging, whole factors, a platform without it).
+CV_EXPORTS bool areaResizeToPlanes(const Mat& image, Size dsize, float* const planes[3]);
 
 }}} // namespace cv::mlsd::detail
 

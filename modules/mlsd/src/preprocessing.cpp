@@ -5,6 +5,9 @@
 // with INTER_AREA (on 8-bit data, so rounding matches), a fourth channel of ones, floats 0..255.
 // The network itself scales by 1/127.5 and subtracts 1. The blob is written NCHW, the layout
 // the normalised graph takes (graph/importer_rewrites.cpp), so no transpose is needed.
+// The resize works on each channel alone, so the colour order is swapped after it, on the small
+// image, with the same result; a photograph shrunk by fractional factors goes through
+// area_resize.cpp, which writes the planes itself.
 
 #include "precomp.hpp"
 
@@ -38,7 +41,7 @@ void makeInputBlob(InputArray _image, Size inputSize, int channels, Mat& blob)
                                    "of 8U, 16U, 32F or 64F");
     CV_Assert(channels == 3 || channels == 4);
 
-    Mat image = _image.getMat(), rgb, resized;
+    Mat image = _image.getMat();
     // The network was trained on 8-bit images: other depths are brought to 8 bits first, so that
     // every type goes through the same (official) resize. 16U spans 0..65535, floats 0..1.
     if (depth != CV_8U)
@@ -49,21 +52,20 @@ void makeInputBlob(InputArray _image, Size inputSize, int channels, Mat& blob)
         image.convertTo(u8, CV_8U, depth == CV_16U ? 1.0 / 257.0 : 255.0);
         image = u8;
     }
-    // Gray is replicated, BGRA loses its alpha: each gives what its BGR equivalent gives.
-    static const int codes[] = {-1, COLOR_GRAY2RGB, -1, COLOR_BGR2RGB, COLOR_BGRA2RGB};
-    cvtColor(image, rgb, codes[image.channels()]);
-    resize(rgb, resized, inputSize, 0, 0, INTER_AREA);
 
     const int H = inputSize.height, W = inputSize.width;
     blob.create(4, std::vector<int>{1, channels, H, W}.data(), CV_32F);
-    std::vector<Mat> planes(3);
-    for (int c = 0; c < 3; c++)
-        planes[c] = Mat(H, W, CV_32F, blob.ptr<float>(0, c));
-    // split + convert straight into the blob's planes (their data is the blob's).
-    std::vector<Mat> u8;
-    split(resized, u8);
-    for (int c = 0; c < 3; c++)
-        u8[c].convertTo(planes[c], CV_32F);
+    float* const planes[3] = {blob.ptr<float>(0, 0), blob.ptr<float>(0, 1), blob.ptr<float>(0, 2)};
+    if (!areaResizeToPlanes(image, inputSize, planes))
+    {
+        Mat resized;
+        resize(image, resized, inputSize, 0, 0, INTER_AREA);
+        // Gray is replicated, BGRA loses its alpha: each gives what its BGR equivalent gives.
+        std::vector<Mat> u8;
+        split(resized, u8);
+        for (int c = 0; c < 3; c++)
+            u8[resized.channels() == 1 ? 0 : 2 - c].convertTo(Mat(H, W, CV_32F, planes[c]), CV_32F);
+    }
     if (channels == 4)
         Mat(H, W, CV_32F, blob.ptr<float>(0, 3)).setTo(Scalar::all(1.0));
 }

@@ -30,8 +30,10 @@ Mat officialBlob(const Mat& image8u, Size inputSize, int channels)
 TEST(Mlsd_Preprocessing, blob_matches_the_official_order_bit_for_bit)
 {
     RNG rng(20261214);
+    // Whole and fractional factors, small and photograph-sized (area_resize.cpp), enlarging.
     const Size images[] = {Size(868, 600), Size(640, 640), Size(960, 960), Size(1023, 767), Size(321, 319),
-                           Size(100, 50), Size(7, 5)};
+                           Size(100, 50), Size(7, 5), Size(4000, 3000), Size(1080, 1920), Size(2001, 1499),
+                           Size(1600, 1280)};
     const Size inputs[] = {Size(320, 320), Size(512, 512), Size(320, 224)};
     for (const Size& is : images)
         for (int cn : {1, 3, 4})
@@ -65,6 +67,31 @@ TEST(Mlsd_Preprocessing, other_depths_are_brought_to_8_bits_first)
     cv::mlsd::detail::makeInputBlob(image32f, Size(320, 320), 4, c);
     EXPECT_EQ(cv::norm(a, b, NORM_INF), 0.0);
     EXPECT_EQ(cv::norm(a, c, NORM_INF), 0.0);
+}
+
+// A photograph's resize (area_resize.cpp) splits its rows among threads and reads views: neither
+// may change a value, and on the platforms that have it the fast path must be the one taken.
+TEST(Mlsd_Preprocessing, photograph_resize_is_the_same_for_any_threads_and_views)
+{
+    Mat image(3100, 4100, CV_8UC3);
+    RNG(20261216).fill(image, RNG::UNIFORM, 0, 256);
+    const Mat view = image(Rect(37, 51, 4000, 3000));  // not continuous
+    ASSERT_FALSE(view.isContinuous());
+    const Mat want = officialBlob(view, Size(512, 512), 3);
+    const int threads = getNumThreads();
+    for (int n : {1, 3, 7})
+    {
+        setNumThreads(n);
+        Mat got;
+        cv::mlsd::detail::makeInputBlob(view, Size(512, 512), 3, got);
+        EXPECT_EQ(cv::norm(got, want, NORM_INF), 0.0) << n << " threads";
+    }
+    setNumThreads(threads);
+#if defined(__x86_64__) || defined(_M_X64) || defined(__aarch64__) || defined(_M_ARM64)
+    Mat planes(3 * 512, 512, CV_32F);
+    float* const p[3] = {planes.ptr<float>(0), planes.ptr<float>(512), planes.ptr<float>(1024)};
+    EXPECT_TRUE(cv::mlsd::detail::areaResizeToPlanes(view, Size(512, 512), p));
+#endif
 }
 
 }} // namespace

@@ -95,5 +95,14 @@ int main(int argc, char** argv)
         }
         return 0;
     }
-    return fail("usage: sample_check image FILE W H | decode FILE... | video FILE W H N | sequence OUTDIR W H IMG...");
+    if (cmd == "photo" && argc == 6)  // a photograph-sized JPEG made from IMG
+    {
+        cv::Mat m = cv::imread(argv[5], cv::IMREAD_COLOR), r;
+        if (m.empty()) return fail(std::string("cannot read ") + argv[5]);
+        cv::resize(m, r, cv::Size(std::atoi(argv[3]), std::atoi(argv[4])), 0, 0, cv::INTER_CUBIC);
+        if (!cv::imwrite(argv[2], r, {cv::IMWRITE_JPEG_QUALITY, 95})) return fail("cannot write the photo");
+        return 0;
+    }
+    return fail("usage: sample_check image FILE W H | decode FILE... | video FILE W H N | sequence OUTDIR W H IMG... | "
+                "photo OUT.jpg W H IMG");
 }
