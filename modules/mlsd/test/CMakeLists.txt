@@ -10,7 +10,7 @@ target_compile_definitions(opencv_test_mlsd PRIVATE
   MLSD_TEST_DATA_DEFAULT="${MLSD_TEST_DATA_PATH}"
   MLSD_MODELS_DEFAULT="${MLSD_MODELS_DIR}")
 # Labels: `ctest -L unit` runs the module's own GoogleTest suite only; the other checks below are
-# labelled by what they exercise (samples, eval, doc, install, training, slurm).
+# labelled by what they exercise (samples, eval, doc, install, training, slurm, python).
 gtest_discover_tests(opencv_test_mlsd DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 if(TARGET mlsd_detect)
@@ -110,6 +110,22 @@ if(MLSD_SYSTEM_PYTHON)
   endif()
 endif()
 
+# The Python package (python/, issue 24): built into a fresh venv against this build's library,
+# then its pytest suite, which compares it with the C++ results of lines_reference and mlsd_detect.
+add_executable(lines_reference tools/lines_reference.cpp)
+target_link_libraries(lines_reference PRIVATE mlsd::mlsd opencv_imgcodecs)
+if(MLSD_SYSTEM_PYTHON AND TARGET mlsd_detect)
+  set(mlsd_python_venv ${CMAKE_BINARY_DIR}/python-venv)
+  add_test(NAME Mlsd_Python.package_installs_into_a_clean_venv
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python_check.sh install ${mlsd_python_venv} ${CMAKE_SOURCE_DIR}
+                   $<TARGET_FILE:mlsd>)
+  add_test(NAME Mlsd_Python.pytest
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python_check.sh pytest ${mlsd_python_venv} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(Mlsd_Python.package_installs_into_a_clean_venv PROPERTIES FIXTURES_SETUP mlsd_python)
+  set_tests_properties(Mlsd_Python.pytest PROPERTIES FIXTURES_REQUIRED mlsd_python TIMEOUT 300
+    ENVIRONMENT "MLSD_MODELS_DIR=${MLSD_MODELS_DIR};MLSD_TEST_DATA_PATH=${MLSD_TEST_DATA_PATH};MLSD_DETECT=$<TARGET_FILE:mlsd_detect>;MLSD_LINES_REFERENCE=$<TARGET_FILE:lines_reference>")
+endif()
+
 # The shell checks skip (exit 77) when the test data or models are missing, unless
 # OPENCV_TEST_REQUIRE_DATA=1 (test/require_data.sh), and carry a label each.
 get_property(mlsd_shell_tests DIRECTORY PROPERTY TESTS)
@@ -128,6 +144,8 @@ foreach(t IN LISTS mlsd_shell_tests)
     set(label training)
   elseif(group STREQUAL "Mlsd_Slurm")
     set(label slurm)
+  elseif(group STREQUAL "Mlsd_Python")
+    set(label python)
   endif()
   if(label)
     set_tests_properties(${t} PROPERTIES LABELS ${label} SKIP_RETURN_CODE 77)
