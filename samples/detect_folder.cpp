@@ -14,6 +14,7 @@
 #include <opencv2/core/utils/filesystem.hpp>
 
 #include <algorithm>
+#include <cfloat>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -43,11 +44,6 @@ bool hasImageExtension(const std::string& path)
     return ext == "jpg" || ext == "jpeg" || ext == "png" || ext == "webp" || ext == "bmp";
 }
 
-bool endsWith(const std::string& s, const std::string& tail)
-{
-    return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
-
 // The size a JPEG declares in its frame header (SOF0-SOF15 but DHT, JPG and DAC), without
 // decoding it; an empty size where @p bytes are no JPEG or the header is cut short.
 cv::Size jpegSize(const std::vector<uchar>& bytes)
@@ -64,6 +60,11 @@ cv::Size jpegSize(const std::vector<uchar>& bytes)
             i++;
             continue;
         }
+        if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD7))  // TEM, RSTn: no length follows
+        {
+            i += 2;
+            continue;
+        }
         const size_t length = size_t(bytes[i + 2]) << 8 | bytes[i + 3];
         if (marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC)
             return cv::Size(bytes[i + 7] << 8 | bytes[i + 8], bytes[i + 5] << 8 | bytes[i + 6]);
@@ -76,29 +77,51 @@ cv::Size jpegSize(const std::vector<uchar>& bytes)
 
 // Reads the image at @p path. With @p reduce, a JPEG whose sides are at least 2, 4 or 8 times
 // those of the network input it will be shrunk to (@p input, or with @p keepAspect its longer
-// side) is decoded at that fraction (IMREAD_REDUCED_COLOR_*), and @p fullSize says the size it
-// has; otherwise fullSize is the image's size.
-cv::Mat readImage(const std::string& path, bool reduce, cv::Size input, bool keepAspect, cv::Size& fullSize)
+// side) is decoded at that fraction k (IMREAD_REDUCED_COLOR_*): @p scale is then k, the full
+// image's pixels per decoded pixel, and @p fullSize the size the full decode has (after its EXIF
+// orientation, as the decoded image). Otherwise scale is 1 and fullSize the image's size.
+cv::Mat readImage(const std::string& path, bool reduce, cv::Size input, bool keepAspect, cv::Size& fullSize, int& scale)
 {
-    if (!reduce || !(endsWith(path, ".jpg") || endsWith(path, ".jpeg") || endsWith(path, ".JPG") || endsWith(path, ".JPEG")))
+    scale = 1;
+    cv::Mat image;
+    if (!reduce)
     {
-        cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+        image = cv::imread(path, cv::IMREAD_COLOR);
         fullSize = image.size();
         return image;
     }
     std::ifstream f(path, std::ios::binary);
     const std::vector<uchar> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    const cv::Size full = jpegSize(bytes);
-    int flag = cv::IMREAD_COLOR;
-    if (!full.empty() && !input.empty())
+    const cv::Size declared = jpegSize(bytes);
+    int k = 1;
+    // A declared size beyond what imread decodes (OpenCV's default CV_IO_MAX_IMAGE_PIXELS) is
+    // left to the full decode, which refuses it, as without --reduced-decode.
+    if (!declared.empty() && !input.empty() && double(declared.width) * declared.height <= double(1 << 30))
     {
-        const double ratio = keepAspect ? double(std::max(full.width, full.height)) / std::max(input.width, input.height)
-                                        : std::min(double(full.width) / input.width, double(full.height) / input.height);
-        flag = ratio >= 8 ? cv::IMREAD_REDUCED_COLOR_8 : ratio >= 4 ? cv::IMREAD_REDUCED_COLOR_4
-             : ratio >= 2 ? cv::IMREAD_REDUCED_COLOR_2 : cv::IMREAD_COLOR;
+        const double ratio = keepAspect ? double(std::max(declared.width, declared.height)) / std::max(input.width, input.height)
+                                        : std::min(double(declared.width) / input.width, double(declared.height) / input.height);
+        k = ratio >= 8 ? 8 : ratio >= 4 ? 4 : ratio >= 2 ? 2 : 1;
     }
-    cv::Mat image = bytes.empty() ? cv::Mat() : cv::imdecode(bytes, flag);
-    fullSize = flag == cv::IMREAD_COLOR || image.empty() ? image.size() : full;
+    if (k > 1)
+    {
+        image = cv::imdecode(bytes, k == 8 ? cv::IMREAD_REDUCED_COLOR_8 : k == 4 ? cv::IMREAD_REDUCED_COLOR_4
+                                                                                 : cv::IMREAD_REDUCED_COLOR_2);
+        // libjpeg's scaled decode is ceil(side / k); an EXIF orientation may have turned it.
+        const cv::Size reduced((declared.width + k - 1) / k, (declared.height + k - 1) / k);
+        if (image.size() == reduced)
+            fullSize = declared;
+        else if (image.size() == cv::Size(reduced.height, reduced.width))
+            fullSize = cv::Size(declared.height, declared.width);
+        else
+            image.release();  // not what the header said: decode it in full below
+        if (!image.empty())
+        {
+            scale = k;
+            return image;
+        }
+    }
+    image = bytes.empty() ? cv::Mat() : cv::imdecode(bytes, cv::IMREAD_COLOR);
+    fullSize = image.size();
     return image;
 }
 
@@ -308,9 +331,10 @@ int runFolder(const FolderJob& job)
             const std::string& rel = todo[k];
             const std::string path = cv::utils::fs::join(job.inputDir, rel);
             cv::Size fullSize;
+            int scale = 1;
             const cv::Size input = job.controlNetSize ? cv::Size()
                                  : params.inputSize.empty() ? lsd->getInputSize() : params.inputSize;
-            cv::Mat image = readImage(path, job.reducedDecode, input, params.keepAspectRatio, fullSize);
+            cv::Mat image = readImage(path, job.reducedDecode, input, params.keepAspectRatio, fullSize, scale);
             if (image.empty())
             {
                 std::lock_guard<std::mutex> lock(outMutex);
@@ -334,17 +358,22 @@ int runFolder(const FolderJob& job)
                 if (job.squares)
                     lsd->detectSquares(image, squares, squareScores);
                 // A reduced decode: the drawn image stays at the decoded size, the lines, squares,
-                // line map and JSON are the full image's.
-                const float fx = float(fullSize.width) / image.cols, fy = float(fullSize.height) / image.rows;
+                // line map and JSON are the full image's (decoded pixel i covers full pixels
+                // [scale i, scale (i + 1)), the last one fewer where a side is no multiple).
                 std::vector<cv::Vec4f> fullLines = lines;
                 std::vector<std::vector<cv::Point>> fullSquares = squares;
-                if (fullSize != image.size())
+                if (scale > 1)
                 {
+                    // Clipped segments stay inside the full image; unclipped ones are only scaled.
+                    const float W = params.clipToImage ? float(fullSize.width) : FLT_MAX;
+                    const float H = params.clipToImage ? float(fullSize.height) : FLT_MAX;
+                    auto x = [&](float v) { return std::min(v * scale, W); };
+                    auto y = [&](float v) { return std::min(v * scale, H); };
                     for (cv::Vec4f& l : fullLines)
-                        l = cv::Vec4f(l[0] * fx, l[1] * fy, l[2] * fx, l[3] * fy);
+                        l = cv::Vec4f(x(l[0]), y(l[1]), x(l[2]), y(l[3]));
                     for (std::vector<cv::Point>& q : fullSquares)
                         for (cv::Point& c : q)
-                            c = cv::Point(cvRound(c.x * fx), cvRound(c.y * fy));
+                            c = cv::Point(std::min(c.x * scale, fullSize.width - 1), std::min(c.y * scale, fullSize.height - 1));
                 }
 
                 const std::vector<std::string> outs = outputsOf(rel);

@@ -117,7 +117,8 @@ grep -q "$prefix/lib.*/libopencv_core" < <(ldd "$build/samples/mlsd_detect") ||
   { echo "opencv_build: build-$version/samples/mlsd_detect does not load OpenCV $upstream" >&2; exit 1; }
 echo "opencv_build: module built against OpenCV $upstream in build-$version ($(( $(date +%s) - t0 )) s)"
 
+# The Python package is built for the system OpenCV (beside Debian's cv2): the native suite runs it.
 if [ "$tests" = 1 ]; then
-  ctest --test-dir "$build" --output-on-failure -j2 -E 'Mlsd_Training|Mlsd_Eval|Mlsd_Slurm|LsdScenarios'
+  ctest --test-dir "$build" --output-on-failure -j2 -E 'Mlsd_Training|Mlsd_Eval|Mlsd_Slurm|Mlsd_Python|LsdScenarios'
 fi
 echo "opencv_build: done in $(( $(date +%s) - t0 )) s"

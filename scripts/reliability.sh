@@ -29,7 +29,8 @@ export LSAN_OPTIONS=suppressions=$repo/modules/mlsd/fuzz/lsan.supp:print_suppres
 echo "reliability: test suite under ASan + UBSan + LSan"
 # Left to the normal build: the dataset evaluations (slow here), the install, training, doc and
 # Slurm checks (nothing of ours to instrument there: folder mode's resume after a kill runs here
-# in Mlsd_UseCases.folder) and the RSS test (ASan's
+# in Mlsd_UseCases.folder), the Python package (an instrumented library cannot be loaded into an
+# uninstrumented python3) and the RSS test (ASan's
 # quarantine holds freed memory, so RSS grows by design; LeakSanitizer checks leaks instead), and
 # the parity test with the SSE kernels on every model and with the scalar kernel and the stock
 # layers on all but 320 tiny (minutes each under ASan: 512 tiny scalar alone took 225 s; every
@@ -38,7 +39,7 @@ echo "reliability: test suite under ASan + UBSan + LSan"
 # tiny (20 epochs of a 640x480 image each: minutes per case under ASan; the decode they exercise is
 # the same code for every model). CTest names end in "  # GetParam() = ...".
 ctest --test-dir "$build" --output-on-failure -j2 \
-  -E 'Mlsd_Eval|Mlsd_Memory|Mlsd_Install|Mlsd_Training|Mlsd_Doc|Mlsd_Slurm|Parity.*_(SSE2|SSE3|SSE4_1)( |$)|Parity.*(512x512_tiny|large)_(scalar|stock)( |$)|LsdScenarios.*/(320x320_large|512x512_tiny|512x512_large)( |$)'
+  -E 'Mlsd_Eval|Mlsd_Memory|Mlsd_Install|Mlsd_Training|Mlsd_Doc|Mlsd_Slurm|Mlsd_Python|Parity.*_(SSE2|SSE3|SSE4_1)( |$)|Parity.*(512x512_tiny|large)_(scalar|stock)( |$)|LsdScenarios.*/(320x320_large|512x512_tiny|512x512_large)( |$)'
 
 corpus=$(mktemp -d); trap 'rm -rf "$corpus"' EXIT
 for t in model_loader decode; do

@@ -70,7 +70,7 @@ void BM_Detect(benchmark::State& state)
 }
 
 // The official pred_lines() order, spelled out: the colour swap on the full image, then
-// cv::resize, then the planes. What makeInputBlob did before it resized first.
+// cv::resize, then the planes; makeInputBlob gives the same blob without the full-image pass.
 void officialOrderBlob(const cv::Mat& img, cv::Size size, cv::Mat& blob)
 {
     cv::Mat rgb, resized;

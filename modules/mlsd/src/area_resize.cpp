@@ -4,7 +4,11 @@
 // cv::resize(INTER_AREA) of an 8-bit image shrunk by fractional factors (a photograph to the
 // network input), bit for bit, written straight into the blob's RGB float planes: OpenCV's
 // tables, rebuilt here with the same arithmetic, the output rows split among threads, and the
-// row kernels of area_resize.simd.hpp (the build for this CPU) doing the sums.
+// row kernels of area_resize.simd.hpp (the build for this CPU) doing the sums with the rounding
+// the linked OpenCV uses. That rounding is a property of how OpenCV was compiled (an x86 build
+// with OpenCV's default baseline rounds products and sums apart; GCC fuses them on AArch64): it
+// is read once from OpenCV's build information, and where it is not known, cv::resize does the
+// work. The preprocessing test compares the two wherever the tests run.
 
 #include "precomp.hpp"
 #include "area_resize.hpp"
@@ -27,7 +31,7 @@ Taps areaTaps(int ssize, int dsize, double scale)
     Taps t;
     for (int d = 0; d < dsize; d++)
     {
-        t.first.push_back(int(t.source.size()));
+        t.offset.push_back(int(t.source.size()));
         const double f1 = d * scale, f2 = f1 + scale, cell = std::min(scale, ssize - f1);
         const int s2 = std::min(cvFloor(f2), ssize - 1), s1 = std::min(cvCeil(f1), s2);
         auto tap = [&t](int s, double w) {
@@ -41,15 +45,15 @@ Taps areaTaps(int ssize, int dsize, double scale)
         if (f2 - s2 > 1e-3)
             tap(s2, std::min(std::min(f2 - s2, 1.), cell) / cell);
     }
-    t.first.push_back(int(t.source.size()));
+    t.offset.push_back(int(t.source.size()));
     return t;
 }
 
 // What the row kernels rely on: every output has a tap, and the sources never go back.
-bool walkable(const Taps& t)
+bool tapsOrderedAndNonEmpty(const Taps& t)
 {
-    for (size_t i = 0; i + 1 < t.first.size(); i++)
-        if (t.first[i + 1] <= t.first[i])
+    for (size_t i = 0; i + 1 < t.offset.size(); i++)
+        if (t.offset[i + 1] <= t.offset[i])
             return false;
     return std::is_sorted(t.source.begin(), t.source.end());
 }
@@ -64,20 +68,23 @@ ResizeRows bestResizeRows()
         return area_resize::opt_AVX512_SKX::resizeRows;
 #endif
 #if CV_TRY_AVX2 && !CV_CPU_FORCE_AVX2
+    // FMA3 is not asked for: on x86 the kernels never fuse (linkedOpenCVRounding()).
     if (checkHardwareSupport(CV_CPU_AVX2))
         return area_resize::opt_AVX2::resizeRows;
 #endif
     return area_resize::cpu_baseline::resizeRows;
 }
 
-}  // namespace
-
-bool areaResizeToPlanes(const Mat& image, Size dsize, float* const planes[3])
+// Every build gives the same values, so the choice need not follow a later setUseOptimized().
+ResizeRows resizeRowsHere()
 {
-    CV_TRACE_FUNCTION();
-    CV_Assert(image.depth() == CV_8U && image.dims == 2);
-    const int cn = image.channels();
-    if (cn != 1 && cn != 3 && cn != 4)
+    static const ResizeRows f = bestResizeRows();
+    return f;
+}
+
+bool plan(const Mat& image, Size dsize, Taps& xt, Taps& yt)
+{
+    if (image.channels() != 1 && image.channels() != 3 && image.channels() != 4)
         return false;
     // The scales as cv::resize computes them; it takes this path only when shrinking, and a
     // faster one (a different formula) for whole factors.
@@ -86,16 +93,74 @@ bool areaResizeToPlanes(const Mat& image, Size dsize, float* const planes[3])
         return false;
     if (std::abs(sx - saturate_cast<int>(sx)) < DBL_EPSILON && std::abs(sy - saturate_cast<int>(sy)) < DBL_EPSILON)
         return false;
-    const Taps xt = areaTaps(image.cols, dsize.width, sx), yt = areaTaps(image.rows, dsize.height, sy);
-    if (!walkable(xt) || !walkable(yt))
-        return false;
-    // The baseline answers for every build: a platform without it has no dispatched ones either.
-    if (!area_resize::cpu_baseline::available())
-        return false;
-    static const ResizeRows resizeRows = bestResizeRows();
-    const area_resize::Job job{&image, dsize, &xt, &yt, {planes[0], planes[1], planes[2]}};
+    xt = areaTaps(image.cols, dsize.width, sx);
+    yt = areaTaps(image.rows, dsize.height, sy);
+    return tapsOrderedAndNonEmpty(xt) && tapsOrderedAndNonEmpty(yt);
+}
+
+void run(const Mat& image, Size dsize, const Taps& xt, const Taps& yt, area_resize::Rounding rounding,
+         float* const planes[3])
+{
+    const area_resize::Job job{&image, dsize, &xt, &yt, {planes[0], planes[1], planes[2]}, rounding};
+    const ResizeRows resizeRows = resizeRowsHere();
     parallel_for_(Range(0, dsize.height), [&](const Range& rows) { resizeRows(job, rows); },
                   std::min(dsize.height, std::max(1, getNumThreads())));
+}
+
+// The rounding of the linked OpenCV's area sums (see the top of this file): bit 0 fused along
+// the rows, bit 1 fused down the columns, -1 where it is not known. Read from OpenCV's build
+// information, since no probe image tells the roundings apart reliably (they differ in a few
+// values per million): an x86-64 build whose baseline has no FMA cannot fuse; GCC fuses on
+// AArch64, where FMA is baseline and contraction its default. Any other build (an x86 baseline
+// with FMA3 or AVX2, another compiler, another processor) keeps cv::resize.
+int linkedOpenCVRounding()
+{
+    if (!area_resize::cpu_baseline::available())
+        return -1;
+    const std::string info = getBuildInformation();
+    auto line = [&info](const char* key) {
+        const size_t at = info.find(key);
+        return at == std::string::npos ? std::string() : info.substr(at, info.find('\n', at) - at);
+    };
+    const std::string baseline = line("Baseline:"), compiler = line("C++ Compiler:");
+    if (baseline.empty() || compiler.empty())
+        return -1;
+#if defined(__x86_64__) || defined(_M_X64)
+    return baseline.find("FMA3") == std::string::npos && baseline.find("AVX2") == std::string::npos &&
+                   baseline.find("AVX512") == std::string::npos
+               ? 0
+               : -1;
+#elif defined(__aarch64__)
+    const bool gcc = compiler.find("clang") == std::string::npos && compiler.find("Clang") == std::string::npos &&
+                     compiler.find("icpx") == std::string::npos;
+    return gcc ? 3 : -1;
+#else
+    return -1;
+#endif
+}
+
+}  // namespace
+
+int areaResizeRounding()
+{
+    static const int r = linkedOpenCVRounding();
+    return r;
+}
+
+bool areaResizeToPlanes(const Mat& image, Size dsize, float* const planes[3])
+{
+    CV_TRACE_FUNCTION();
+    CV_Assert(image.depth() == CV_8U && image.dims == 2);
+    // cv::resize may hand this case to IPP when inexact IPP results are allowed.
+    if (ipp::useIPP_NotExact())
+        return false;
+    Taps xt, yt;
+    if (!plan(image, dsize, xt, yt))
+        return false;
+    const int rounding = areaResizeRounding();
+    if (rounding < 0)
+        return false;
+    run(image, dsize, xt, yt, area_resize::Rounding{(rounding & 1) != 0, (rounding & 2) != 0}, planes);
     return true;
 }
 

@@ -15,12 +15,21 @@ namespace mlsd {
 namespace detail {
 namespace area_resize {
 
-//! One axis of OpenCV's INTER_AREA table: the taps of output i are [first[i], first[i + 1]),
+//! One axis of OpenCV's INTER_AREA table: the taps of output i are [offset[i], offset[i + 1]),
 //! each a source index and a weight, in the order OpenCV sums them.
 struct Taps
 {
-    std::vector<int> first, source;
+    std::vector<int> offset, source;
     std::vector<float> weight;
+};
+
+//! How the linked OpenCV rounds acc + a * b in its area sums: along the rows (each source row's
+//! weighted pixels) and down the columns (the weighted row sums), each either rounded twice
+//! (product, then sum) or fused into one rounding. Which one depends on how that OpenCV was
+//! compiled: area_resize.cpp reads it from that OpenCV's build information (areaResizeRounding()).
+struct Rounding
+{
+    bool fusedRows, fusedColumns;
 };
 
 //! A resize to run: an 8-bit image with 1, 3 or 4 channels, shrunk to dsize, written as floats
@@ -32,6 +41,7 @@ struct Job
     const Taps* x;
     const Taps* y;
     float* planes[3];
+    Rounding rounding;
 };
 
 }}}} // namespace cv::mlsd::detail::area_resize

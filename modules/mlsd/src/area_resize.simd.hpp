@@ -14,11 +14,10 @@
 // transposed into lanes, the row sums are vector products and sums over the taps, and the row
 // sums are transposed back for the column sums.
 //
-// Whether OpenCV rounds a product before adding it or fuses the two depends on how OpenCV was
-// compiled: its x86 builds keep them apart (OpenCV's default baseline has no FMA), GCC fuses them
-// on AArch64 (contraction is its default, FMA part of the baseline). These kernels follow the
-// platform, and the pragma below stops the compiler from fusing anything of its own accord; the
-// preprocessing test compares the result with cv::resize wherever it runs.
+// How OpenCV rounds acc + a * b there (separately or fused) depends on how it was compiled;
+// the kernels take it as template arguments (Job::rounding, which area_resize.cpp asks the
+// linked OpenCV for), and the pragma below keeps the compiler from fusing anything of its own
+// accord.
 
 #include "area_resize.hpp"
 
@@ -36,8 +35,7 @@ namespace detail {
 namespace area_resize {
 CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 
-//! Whether this build has the kernels (fixed-width universal intrinsics, a platform whose
-//! rounding it knows).
+//! Whether this build has the kernels (fixed-width universal intrinsics).
 bool available();
 
 //! Output rows [rows.start, rows.end) of @p job (only where available()).
@@ -45,17 +43,13 @@ void resizeRows(const Job& job, const Range& rows);
 
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 
-#if CV_SIMD && (defined(__x86_64__) || defined(_M_X64) || defined(__aarch64__) || defined(_M_ARM64))
+#if CV_SIMD
 
 namespace {
 
-#if defined(__aarch64__) || defined(_M_ARM64)
-constexpr bool kFused = true;
-#else
-constexpr bool kFused = false;
-#endif
-
 const int N = CV_SIMD_WIDTH / int(sizeof(float));  // lanes: source rows per block, 4, 8 or 16
+// A chunk's converted source bytes, in floats: 32 KiB, within the L1 data cache of current cores.
+const int kChunkFloats = 8192;
 
 // Universal-intrinsics arithmetic by name: OpenCV 4.9 added v_add / v_mul, later versions
 // deprecate the operators they replace; 4.6 has only the operators.
@@ -67,10 +61,12 @@ inline v_float32 mul(const v_float32& a, const v_float32& b) { return a * b; }
 inline v_float32 add(const v_float32& a, const v_float32& b) { return a + b; }
 #endif
 
-// acc + a * b, rounded as OpenCV's area code rounds it on this platform.
+// acc + a * b, rounded once (FUSED: v_fma, a true fused multiply-add where the instruction set
+// has one) or twice.
+template <bool FUSED>
 inline v_float32 mulAdd(const v_float32& acc, const v_float32& a, const v_float32& b)
 {
-    return kFused ? v_fma(a, b, acc) : add(acc, mul(a, b));
+    return FUSED ? v_fma(a, b, acc) : add(acc, mul(a, b));
 }
 
 // In place: v[r] lane p becomes v[p] lane r.
@@ -106,6 +102,7 @@ inline void transpose(v_float32 v[N])
 }
 #endif
 
+template <bool FUSED_ROWS, bool FUSED_COLUMNS>
 class RowKernel
 {
     struct Chunk
@@ -123,18 +120,18 @@ public:
         // The outputs in chunks whose source bytes, N floats each, stay in the L1 cache; a chunk
         // starts on a multiple of N bytes, so that only the row's end is converted one by one.
         const Taps& xt = *job.x;
-        const int bytes = src_.cols * cn_, budget = std::max(64, 8192 / N);
+        const int bytes = src_.cols * cn_, budget = std::max(64, kChunkFloats / N);
         size_t widest = 0;
         for (int d0 = 0; d0 < job.dsize.width;)
         {
             Chunk c;
             c.d0 = d0;
-            c.b0 = xt.source[xt.first[d0]] * cn_ / N * N;
+            c.b0 = xt.source[xt.offset[d0]] * cn_ / N * N;
             int d1 = d0 + 1;
-            while (d1 < job.dsize.width && (xt.source[xt.first[d1 + 1] - 1] + 1) * cn_ - c.b0 <= budget)
+            while (d1 < job.dsize.width && (xt.source[xt.offset[d1 + 1] - 1] + 1) * cn_ - c.b0 <= budget)
                 d1++;
             c.d1 = d1;
-            c.b1 = std::min(bytes, int(alignSize(size_t(xt.source[xt.first[d1] - 1] + 1) * cn_, N)));
+            c.b1 = std::min(bytes, int(alignSize(size_t(xt.source[xt.offset[d1] - 1] + 1) * cn_, N)));
             widest = std::max(widest, size_t(c.b1 - c.b0));
             chunks_.push_back(c);
             d0 = d1;
@@ -145,8 +142,8 @@ public:
     void run(const Range& range)
     {
         const Taps& yt = *job_.y;
-        int j = yt.first[range.start], dy = range.start;
-        const int jEnd = yt.first[range.end];
+        int j = yt.offset[range.start], dy = range.start;
+        const int jEnd = yt.offset[range.end];
         for (int sy0 = j < jEnd ? yt.source[j] : 0; j < jEnd; sy0 += N)
         {
             const uchar* rows[N];
@@ -166,18 +163,18 @@ public:
             for (int r = 0; r < N && j < jEnd; r++)
                 for (; j < jEnd && yt.source[j] == sy0 + r; j++)
                 {
-                    while (j >= yt.first[dy + 1])
+                    while (j >= yt.offset[dy + 1])
                         dy++;
                     const v_float32 beta = vx_setall_f32(yt.weight[j]);
-                    const float* h = rows_.data() + size_t(r) * padded_;
-                    float* s = sum_.data();
-                    if (j == yt.first[dy])
+                    const float* rowValues = rows_.data() + size_t(r) * padded_;
+                    float* rowSum = sum_.data();
+                    if (j == yt.offset[dy])
                         for (int e = 0; e < padded_; e += N)
-                            v_store(s + e, mul(beta, vx_load(h + e)));
+                            v_store(rowSum + e, mul(beta, vx_load(rowValues + e)));
                     else
                         for (int e = 0; e < padded_; e += N)
-                            v_store(s + e, mulAdd(vx_load(s + e), beta, vx_load(h + e)));
-                    if (j + 1 == yt.first[dy + 1])
+                            v_store(rowSum + e, mulAdd<FUSED_COLUMNS>(vx_load(rowSum + e), beta, vx_load(rowValues + e)));
+                    if (j + 1 == yt.offset[dy + 1])
                         store(dy);
                 }
         }
@@ -188,7 +185,7 @@ private:
     // position, the rows in its lanes: lanes_[N * (b - b0) + r].
     void toLanes(const uchar* const rows[N], int b0, int b1)
     {
-        float* out = lanes_.data() - size_t(N) * b0;
+        float* out = lanes_.data();
         int b = b0;
         for (; b + N <= b1; b += N)
         {
@@ -197,11 +194,11 @@ private:
                 v[r] = v_cvt_f32(v_reinterpret_as_s32(vx_load_expand_q(rows[r] + b)));
             transpose(v);
             for (int p = 0; p < N; p++)
-                v_store(out + size_t(N) * (b + p), v[p]);
+                v_store(out + size_t(N) * (b - b0 + p), v[p]);
         }
         for (; b < b1; b++)
             for (int r = 0; r < N; r++)
-                out[size_t(N) * b + r] = rows[r][b];
+                out[size_t(N) * (b - b0) + r] = rows[r][b];
     }
 
     // The sums along the rows, N rows at once: output value (dx, plane) of every row, its taps in
@@ -211,21 +208,21 @@ private:
     void sumAlongRows(const Chunk& chunk)
     {
         const Taps& xt = *job_.x;
-        const float* lanes = lanes_.data() - size_t(N) * chunk.b0;
+        const float* lanes = lanes_.data();
         for (int dx = chunk.d0; dx < chunk.d1; dx++)
         {
-            const int k0 = xt.first[dx], k1 = xt.first[dx + 1];
+            const int k0 = xt.offset[dx], k1 = xt.offset[dx + 1];
             v_float32 acc[USED];
             const v_float32 w0 = vx_setall_f32(xt.weight[k0]);
-            const float* s = lanes + size_t(N) * xt.source[k0] * cn_;
+            const float* s = lanes + size_t(N) * (xt.source[k0] * cn_ - chunk.b0);
             for (int c = 0; c < USED; c++)
                 acc[c] = mul(vx_load(s + N * c), w0);
             for (int k = k0 + 1; k < k1; k++)
             {
                 const v_float32 w = vx_setall_f32(xt.weight[k]);
-                s = lanes + size_t(N) * xt.source[k] * cn_;
+                s = lanes + size_t(N) * (xt.source[k] * cn_ - chunk.b0);
                 for (int c = 0; c < USED; c++)
-                    acc[c] = mulAdd(acc[c], vx_load(s + N * c), w);
+                    acc[c] = mulAdd<FUSED_ROWS>(acc[c], vx_load(s + N * c), w);
             }
             float* out = rowSums_.data() + size_t(N) * dx * USED;
             for (int c = 0; c < USED; c++)
@@ -257,21 +254,21 @@ private:
         for (int c = 0; c < 3; c++)
             p[c] = job_.planes[c] + size_t(dy) * W;
         const v_int32 zero = vx_setzero_s32(), top = vx_setall_s32(255);
-        auto u8 = [&](const v_float32& v) { return v_cvt_f32(v_min(v_max(v_round(v), zero), top)); };
+        auto byteValue = [&](const v_float32& v) { return v_cvt_f32(v_min(v_max(v_round(v), zero), top)); };
         int dx = 0;
         if (outCn_ == 3)
             for (; dx + N <= W; dx += N)
             {
                 v_float32 r, g, b;
                 v_load_deinterleave(s + 3 * dx, r, g, b);
-                v_store(p[0] + dx, u8(r));
-                v_store(p[1] + dx, u8(g));
-                v_store(p[2] + dx, u8(b));
+                v_store(p[0] + dx, byteValue(r));
+                v_store(p[1] + dx, byteValue(g));
+                v_store(p[2] + dx, byteValue(b));
             }
         else
             for (; dx + N <= W; dx += N)
             {
-                const v_float32 v = u8(vx_load(s + dx));
+                const v_float32 v = byteValue(vx_load(s + dx));
                 v_store(p[0] + dx, v);
                 v_store(p[1] + dx, v);
                 v_store(p[2] + dx, v);
@@ -295,7 +292,18 @@ private:
 
 bool available() { return true; }
 
-void resizeRows(const Job& job, const Range& rows) { RowKernel(job).run(rows); }
+void resizeRows(const Job& job, const Range& rows)
+{
+    const Rounding r = job.rounding;
+    if (r.fusedRows && r.fusedColumns)
+        RowKernel<true, true>(job).run(rows);
+    else if (r.fusedRows)
+        RowKernel<true, false>(job).run(rows);
+    else if (r.fusedColumns)
+        RowKernel<false, true>(job).run(rows);
+    else
+        RowKernel<false, false>(job).run(rows);
+}
 
 #else
 

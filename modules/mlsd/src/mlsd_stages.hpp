@@ -91,8 +91,14 @@ CV_EXPORTS void makeInputBlob(InputArray image, Size inputSize, int channels, Ma
 //! area_resize.cpp: cv::resize(image, dst, dsize, 0, 0, INTER_AREA) for an 8-bit 1-, 3- or 4-channel
 //! image shrunk by fractional factors, bit for bit, written as floats into three planes of
 //! dsize (RGB: BGR(A) channel c into plane 2 - c, gray into all three). Returns false, having
-//! written nothing, for any other case (enlarging, whole factors, a platform without it).
+//! written nothing, for any other case (enlarging, whole factors, no kernels in this build, a
+//! rounding it cannot match).
 CV_EXPORTS bool areaResizeToPlanes(const Mat& image, Size dsize, float* const planes[3]);
+
+//! area_resize.cpp: how the linked OpenCV rounds its INTER_AREA sums, read once from its build
+//! information: bit 0 fused along the rows, bit 1 fused down the columns; -1 where it is not known
+//! (or this build has no kernels), and areaResizeToPlanes() then always returns false.
+CV_EXPORTS int areaResizeRounding();
 
 }}} // namespace cv::mlsd::detail
 

@@ -9,6 +9,7 @@
 
 #include "test_precomp.hpp"
 #include "../src/mlsd_stages.hpp"
+#include <opencv2/core/hal/intrin.hpp>  // CV_SIMD: whether the library's baseline has the area kernels
 
 namespace opencv_test { namespace {
 
@@ -34,7 +35,8 @@ TEST(Mlsd_Preprocessing, blob_matches_the_official_order_bit_for_bit)
     const Size images[] = {Size(868, 600), Size(640, 640), Size(960, 960), Size(1023, 767), Size(321, 319),
                            Size(100, 50), Size(7, 5), Size(4000, 3000), Size(1080, 1920), Size(2001, 1499),
                            Size(1600, 1280)};
-    const Size inputs[] = {Size(320, 320), Size(512, 512), Size(320, 224)};
+    // And sizes no network takes, for the area resize's partial vectors and odd widths.
+    const Size inputs[] = {Size(320, 320), Size(512, 512), Size(320, 224), Size(37, 23), Size(3, 2)};
     for (const Size& is : images)
         for (int cn : {1, 3, 4})
         {
@@ -87,10 +89,17 @@ TEST(Mlsd_Preprocessing, photograph_resize_is_the_same_for_any_threads_and_views
         EXPECT_EQ(cv::norm(got, want, NORM_INF), 0.0) << n << " threads";
     }
     setNumThreads(threads);
-#if defined(__x86_64__) || defined(_M_X64) || defined(__aarch64__) || defined(_M_ARM64)
+#if CV_SIMD
+    // The linked OpenCV's rounding is known here, and every channel count takes the fast path.
+    EXPECT_GE(cv::mlsd::detail::areaResizeRounding(), 0);
     Mat planes(3 * 512, 512, CV_32F);
     float* const p[3] = {planes.ptr<float>(0), planes.ptr<float>(512), planes.ptr<float>(1024)};
-    EXPECT_TRUE(cv::mlsd::detail::areaResizeToPlanes(view, Size(512, 512), p));
+    for (int cn : {1, 3, 4})
+    {
+        Mat image(view.size(), CV_8UC(cn));
+        randu(image, 0, 256);
+        EXPECT_TRUE(cv::mlsd::detail::areaResizeToPlanes(image, Size(512, 512), p)) << cn << " channels";
+    }
 #endif
 }
 

@@ -126,24 +126,29 @@ folder)
   check_refused "bad shard" mlsd_detect "$cli" --model "$large" --input "$in" --output "$out/x" --shard 2/2
   check_refused "folder without --output" mlsd_detect "$cli" --model "$large" --input "$in"
 
-  # --reduced-decode: a 4000x3000 JPEG is decoded at 1/8 for 320 tiny (both sides >= 8 x 320);
-  # its JSON line and line map keep the full size, the drawn image is the decoded one, and it finds
-  # about the lines the full decode finds.
+  # --reduced-decode: 4000x3000 and 4001x3003 JPEGs are decoded at 1/8 for 320 tiny (both sides
+  # >= 8 x 320); their JSON lines and line maps keep the full size, the drawn images are the decoded
+  # ones, and the line maps (lines scaled back to the full image) light about as many pixels as
+  # the full decode's.
   mkdir -p "$out/photos"
-  "$check" photo "$out/photos/building.jpg" 4000 3000 "$data/images/building.jpg" || fail "making the photo"
+  "$check" photo "$out/photos/building.jpg" 4000 3000 "$data/images/building.jpg" || fail "making a photo"
+  "$check" photo "$out/photos/board.jpg" 4001 3003 "$data/images/board.jpg" || fail "making a photo"
   tiny=$models/mlsd_320x320_tiny.onnx
   for mode in full reduced; do
     "$cli" --model "$tiny" --input "$out/photos" --output "$out/p_$mode" --line-map --json-lines "$out/p_$mode.jsonl" \
            $([ $mode = reduced ] && echo --reduced-decode) 2>/dev/null || fail "--input photos ($mode decode)"
-    grep -q '^{"image": "building.jpg", "width": 4000, "height": 3000, "lines": \[\[' "$out/p_$mode.jsonl" ||
-      fail "$mode decode: JSON line $(cut -c1-80 "$out/p_$mode.jsonl")"
-    "$check" linemap "$out/p_$mode/building.jpg.linemap.png" 4000 3000 >/dev/null || fail "$mode decode: line map"
+    grep -q '^{"image": "building.jpg", "width": 4000, "height": 3000, "lines": \[\[' "$out/p_$mode.jsonl" &&
+      grep -q '^{"image": "board.jpg", "width": 4001, "height": 3003, "lines": \[\[' "$out/p_$mode.jsonl" ||
+      fail "$mode decode: JSON lines $(cut -c1-80 "$out/p_$mode.jsonl")"
+    "$check" linemap "$out/p_$mode/building.jpg.linemap.png" 4000 3000 >"$out/p_$mode.on" || fail "$mode decode: line map"
+    "$check" linemap "$out/p_$mode/board.jpg.linemap.png" 4001 3003 >>"$out/p_$mode.on" || fail "$mode decode: line map"
   done
-  "$check" image "$out/p_reduced/building.jpg.segments.png" 500 375 || fail "reduced decode: drawn image"
+  "$check" image "$out/p_reduced/building.jpg.segments.png" 500 375 && "$check" image "$out/p_reduced/board.jpg.segments.png" 501 376 ||
+    fail "reduced decode: drawn images"
   "$check" image "$out/p_full/building.jpg.segments.png" 4000 3000 || fail "full decode: drawn image"
-  count() { grep -o '\], \[' "$1" | wc -l; }
-  a=$(count "$out/p_full.jsonl") b=$(count "$out/p_reduced.jsonl")
-  [ $((2 * b)) -ge "$a" ] && [ "$b" -le $((2 * a)) ] || fail "reduced decode: $b segments against $a"
+  while read -r a b; do
+    [ $((2 * b)) -ge "$a" ] && [ "$b" -le $((2 * a)) ] || fail "reduced decode: line map of $b pixels against $a"
+  done < <(paste "$out/p_full.on" "$out/p_reduced.on")
   check_refused "--reduced-decode on one image" mlsd_detect "$cli" --model "$tiny" --input "$out/photos/building.jpg" --reduced-decode
   echo "PASS: folder of $total images: killed after $before, resumed to one line each; shards cover it once; reduced decode"
   ;;

@@ -293,16 +293,16 @@ public:
     */
     CV_WRAP virtual void detectWithScores(InputArray image, OutputArray lines, OutputArray scores) = 0;
 
-    /** @brief The box mode: pairrilaterals (documents, screens, boards) built from the segments, as
-    the official pipeline's `pred_squares` (see cv::mlsd::SquareParams for what it computes).
+    /** @brief The box mode: squares, the official pipeline's name for the quadrilaterals (documents,
+    screens, boards) it builds from the segments, as its `pred_squares` (see cv::mlsd::SquareParams for what it computes).
 
     Runs the network as detect() does (this detector's input size and engine settings), then
     cv::mlsd::decodeSquares() with @p params; this detector's own thresholds do not apply.
     @param image as in detect().
-    @param squares the pairrilaterals, best first, each 4 corners `CV_32SC2` (integers, image
+    @param squares the squares, best first, each 4 corners `CV_32SC2` (integers, image
            pixels) in the order top-left, top-right, bottom-right, bottom-left:
            `std::vector<std::vector<Point>>` for example. Empty when none is found.
-    @param scores `1xN CV_32F` score of each pairrilateral (higher is better; may be negative).
+    @param scores `1xN CV_32F` score of each square (higher is better; may be negative).
     @param lines `1xM CV_32FC4`, the merged lines the corners were found on, image pixels.
     @param corners `1xK CV_32SC2`, every corner candidate, image pixels.
     @param params the box mode's thresholds and weights (default: the official ones).
