@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Reliability checks (issue: hostile inputs, sanitizers, fuzzing):
+# Reliability checks: hostile inputs under sanitizers, and fuzzing:
 #  1. builds everything with clang, AddressSanitizer + UndefinedBehaviorSanitizer (LeakSanitizer
 #     included) and the libFuzzer targets, into build-asan/;
 #  2. runs the GoogleTest suite there (the slow dataset evaluations are left to the normal build);

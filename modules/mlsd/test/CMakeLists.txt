@@ -43,7 +43,7 @@ if(TARGET mlsd_eval)
   endforeach()
 endif()
 
-# Smoke tests of the samples (issue: samples and documentation).
+# Smoke tests of the samples: each runs as a user would and checks what it wrote.
 add_executable(sample_check tools/sample_check.cpp)
 target_link_libraries(sample_check PRIVATE opencv_imgcodecs opencv_imgproc)
 if(MLSD_USE_videoio)

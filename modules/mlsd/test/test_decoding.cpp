@@ -248,7 +248,7 @@ TEST(Mlsd_Decode, near_duplicate_rule)
 
 namespace opencv_test { namespace {
 
-// Regression (found by fuzz_decode): end points ~2e38 apart overflowed the clip's float
+// Regression (a fuzz_decode input): end points ~2e38 apart overflowed the clip's float
 // differences into inf, and 0 * inf gave NaN coordinates.
 TEST(Mlsd_Decode, clipping_huge_segments_stays_finite)
 {

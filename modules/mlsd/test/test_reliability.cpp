@@ -199,7 +199,7 @@ TEST(Mlsd_HostileModel, tensor_declaring_a_huge_size)
     EXPECT_NE(msg.find("huge"), std::string::npos) << msg;
 }
 
-// Regression (found by fuzz_model_loader, input kept in fuzz/corpus/model_loader): a Conv whose
+// Regression (its input is kept in fuzz/corpus/model_loader): a Conv whose
 // kernel_shape differs from its weight passed the loader and cv::dnn's shape inference, and
 // asserted in the convolution's finalize() at the first forward pass.
 TEST(Mlsd_HostileModel, conv_attributes_that_contradict_the_weight)
@@ -233,7 +233,7 @@ TEST(Mlsd_HostileModel, conv_attributes_that_contradict_the_weight)
     EXPECT_NE(msg.find("group"), std::string::npos) << msg;
 }
 
-// Regression (found by fuzz_model_loader, input kept in fuzz/corpus/model_loader): a node without
+// Regression (its input is kept in fuzz/corpus/model_loader): a node without
 // inputs on the way to an output was read as if it had one.
 TEST(Mlsd_HostileModel, nodes_without_inputs_or_outputs)
 {

@@ -36,9 +36,8 @@
 //     padIntoConvolution folds only a Pad of two inputs into the convolution.
 //  8. Nodes and initializers nothing reads any more are dropped, with the stale value_info.
 //     Design, any version.
-// None costs the network anything (each leaves the layers the importer would make, or fewer);
-// together they take 0.3 ms (320 tiny) to 0.7 ms (512 large) at load. OpenCV 5's importer is
-// another matter (doc/opencv5.md).
+// None costs the network anything (each leaves the layers the importer would make, or fewer),
+// and they run once, at load. OpenCV 5's importer is another matter (doc/opencv5.md).
 
 #include "../precomp.hpp"
 #include "graph_rewrites.hpp"
@@ -108,7 +107,7 @@ private:
 
     // Every rewrite below reads a node's first input and first output: a node without them (no
     // operator M-LSD uses has none, but Constant's inputs) is refused before any of them runs
-    // (found by fuzz_model_loader: a Transpose without inputs on the way to an output).
+    // (a Transpose without inputs on the way to an output, for one).
     void checkArity()
     {
         for (const auto& n : g.node())
@@ -182,7 +181,7 @@ private:
                 if (!names.insert(a.name()).second)
                     fail(what, n.op_type() + " node '" + n.name() + "' gives its attribute '" + a.name() + "' twice");
             // The importer passes any mode on, and cv::dnn's padding layer refuses an unknown one
-            // only at the first forward pass (found by fuzz_model_loader).
+            // only at the first forward pass.
             const onnx::AttributeProto* mode = n.op_type() == "Pad" ? findAttr(n, "mode") : nullptr;
             if (mode && mode->s() != "constant" && mode->s() != "reflect" && mode->s() != "edge")
                 fail(what, "Pad node '" + n.name() + "' has mode '" + mode->s() + "' (ONNX defines constant, reflect and edge)");
@@ -191,7 +190,7 @@ private:
 
     // Channels of every NCHW tensor that can be followed from the input, so that each Conv reads as
     // many as its weight expects (times its groups): the importer's shape inference does not check
-    // it, and cv::dnn's convolution asserts at the first forward pass (found by fuzz_model_loader).
+    // it, and cv::dnn's convolution asserts at the first forward pass.
     void checkChannels()
     {
         std::unordered_map<std::string, int64_t> ch;
@@ -256,7 +255,7 @@ private:
                 if (v < 0 || v > 64)
                     fail(what, "Conv node '" + n.name() + "' has implausible pads");
             // cv::dnn's shape inference takes these as given and only its convolution's finalize()
-            // asserts on them, at the first forward pass (found by fuzz_model_loader).
+            // asserts on them, at the first forward pass.
             const std::vector<int64_t> kernel = intsAttr(n, "kernel_shape", {wt.dims(2), wt.dims(3)});
             if (kernel != std::vector<int64_t>{wt.dims(2), wt.dims(3)})
                 fail(what, "Conv node '" + n.name() + "' declares a kernel_shape that differs from its weight's");

@@ -2,23 +2,17 @@
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 
 // The speed rewrites: changes to the normalised graph that the importer does not need but that
-// make the network faster, each with what it saves, measured on each OpenCV version
-// (doc/performance.md, "Per OpenCV version"):
+// make the network faster on every OpenCV version it runs on (what each saves, per version, is
+// in doc/performance.md, "Per OpenCV version", with the commands that measure it):
 //  1. padIntoConvolution: TensorFlow's SAME padding written as a Pad node (or as pads 0,0,1,1)
-//     becomes the convolution's own auto_pad = SAME_UPPER. The stock network with the 3 Pad nodes
-//     folded, against the same network with them, same outputs: 320 tiny 0.91-0.93 of the time
-//     on 4.6 and 0.92-0.93 on 4.10, 512 large 0.97 on both. Applied on both.
+//     becomes the convolution's own auto_pad = SAME_UPPER, so that no layer copies the tensor
+//     only to pad it.
 //  2. routeFastConvolutions: dense stride-1 3x3 and 1x1 convolutions and the stride-2 3x3 stem
 //     go to the module's fast convolution layer (layers/fast_convolution_layer.cpp), with a
 //     following Relu / Clip(0, 6) and a residual Add fused into them; with PRECISION_INT16 the
-//     stride-1 3x3 ones run on 16-bit integers. The stem (4 -> 32 channels, stride 2) routed:
-//     0.58 ms against 1.07 in cv::dnn 4.6 (320 tiny, 2 threads, 3 rounds alternated). The whole
-//     network against that version's stock layers (scripts/speed_compare.sh --versions, before
-//     the stem was routed): 2.7-3.7x faster on 4.6, 1.4-3.1x on 4.10, and every layer shape
-//     faster on 4.6. On 4.10 stock is ahead in cv::dnn's per-layer profile for the
-//     3x3 128->128 layers at 40x40 and 80x80 (0.81-0.94; its Winograd F(6x6, 3x3)), but leaving
-//     those to it gains nothing on the whole network (320 tiny, 4 rounds alternated: 16.1 ms
-//     against 15.9 routed), so every such layer is routed on both versions.
+//     stride-1 3x3 ones run on 16-bit integers. Every such layer is routed on every version, also
+//     the few shapes where a newer cv::dnn's own Winograd is as fast layer by layer: one engine
+//     for the whole network is no slower and gives the same lines everywhere.
 
 #include "../precomp.hpp"
 #include "graph_rewrites.hpp"

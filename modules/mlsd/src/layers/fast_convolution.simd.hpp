@@ -53,9 +53,9 @@ const int VEC = CV_SIMD_WIDTH / int(sizeof(float));  // floats per vector: 4, 8 
 // MR output channels x NR vectors of positions per tile: MR * NR accumulators stay in registers,
 // with room left for the NR inputs and the broadcast weight. 32 registers (AVX-512, NEON):
 // 8 x 3 = 24; 16 registers (AVX2, SSE): 6 x 2 = 12 (4 x 3 leaves the compiler no register to
-// spare and spills). All input channels go through the accumulators in one pass: chunking them
-// (partial sums kept in the output) was slower where the L2 holds a 128-channel tile's inputs
-// and weights (doc/performance.md, "tried and dropped").
+// spare and spills). All input channels go through the accumulators in one pass: the L2 holds a
+// 128-channel tile's inputs and weights, so chunking them (partial sums kept in the output) only
+// adds traffic (doc/performance.md has the comparison).
 #if CV_SIMD_WIDTH == 64 || CV_NEON
 const int MR = 8, NR = 3;
 #else
@@ -78,9 +78,8 @@ void runTiles(const Problem& p, int tileBegin, int tileEnd)
     const int blocks = (p.cout + MR - 1) / MR;
     const v_float32 zero = vx_setzero_f32(), six = vx_setall_f32(6.f);
     // 1x1: block by block over the range's tiles, so that each block writes its MR output planes
-    // as long sequential runs (tile by tile, a 96-channel layer wrote 96 planes 192 bytes at a
-    // time and ran at a third of its store bandwidth), the range's inputs staying in L2 for the
-    // next block. 3x3: tile by tile, every block reusing the tile's 9 taps of inputs from L1.
+    // as long sequential runs (tile by tile, a wide layer would write all its planes a few bytes
+    // at a time), the range's inputs staying in L2 for the next block. 3x3: tile by tile, every block reusing the tile's 9 taps of inputs from L1.
     const int range = tileEnd - tileBegin, outer = TAPS == 1 ? blocks : range, inner = TAPS == 1 ? range : blocks;
     for (int i = 0; i < outer; i++)
         for (int j = 0; j < inner; j++)
@@ -149,7 +148,7 @@ void run1(const Problem& p, int tileBegin, int tileEnd) { runTiles<1>(p, tileBeg
 // tiles at a time along a tile row: the padded input rows are stored split into M = 4 phases
 // (P_r[k] = padded column M k + r), so column j of tiles tx..tx+VEC-1 is the vector
 // P_{j % M}[tx + j / M ..]; output rows are written in phases the same way and interleaved when
-// copied out. (F(2x2, 3x3) was tried and dropped, doc/performance.md.)
+// copied out. (doc/performance.md compares it with F(2x2, 3x3).)
 //
 // B^T = [4 0 -5 0 1 0; 0 -4 -4 1 1 0; 0 4 -4 -1 1 0; 0 -2 -1 2 1 0; 0 2 -1 -2 1 0; 0 4 0 -5 0 1],
 // A^T = [1 1 1 1 1 0; 0 1 -1 2 -2 0; 0 1 1 4 4 0; 0 1 -1 8 -8 1].

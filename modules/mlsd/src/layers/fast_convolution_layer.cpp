@@ -313,9 +313,8 @@ public:
         for (int n = 0; n < src.size[0]; n++)
         {
             const float* in = src.ptr<float>(n);
-            // The largest magnitude, per chunk in parallel (cv::minMaxIdx is single-threaded and
-            // was a fifth of the layer's time), then over the chunks: the same value whatever the
-            // split.
+            // The largest magnitude, per chunk in parallel (cv::minMaxIdx runs on one thread),
+            // then over the chunks: the same value whatever the split.
             const size_t total = size_t(cin) * H * W, chunk = 1 << 16;
             const int chunks = int((total + chunk - 1) / chunk);
             std::vector<float> maxima(chunks, 0.f);
