@@ -98,17 +98,8 @@ bool plan(const Mat& image, Size dsize, Taps& xt, Taps& yt)
     return tapsOrderedAndNonEmpty(xt) && tapsOrderedAndNonEmpty(yt);
 }
 
-void run(const Mat& image, Size dsize, const Taps& xt, const Taps& yt, area_resize::Rounding rounding,
-         float* const planes[3])
-{
-    const area_resize::Job job{&image, dsize, &xt, &yt, {planes[0], planes[1], planes[2]}, rounding};
-    const ResizeRows resizeRows = resizeRowsHere();
-    parallel_for_(Range(0, dsize.height), [&](const Range& rows) { resizeRows(job, rows); },
-                  std::min(dsize.height, std::max(1, getNumThreads())));
-}
-
-// The rounding of the linked OpenCV's area sums (see the top of this file): bit 0 fused along
-// the rows, bit 1 fused down the columns, -1 where it is not known. Read from OpenCV's build
+// The rounding of the linked OpenCV's area sums (see the top of this file): 0 a product rounded
+// before the sum, 1 the two fused, -1 not known. Read from OpenCV's build
 // information, since no probe image tells the roundings apart reliably (they differ in a few
 // values per million): an x86-64 build whose baseline has no FMA cannot fuse; GCC fuses on
 // AArch64, where FMA is baseline and contraction its default. Any other build (an x86 baseline
@@ -133,7 +124,7 @@ int linkedOpenCVRounding()
 #elif defined(__aarch64__)
     const bool gcc = compiler.find("clang") == std::string::npos && compiler.find("Clang") == std::string::npos &&
                      compiler.find("icpx") == std::string::npos;
-    return gcc ? 3 : -1;
+    return gcc ? 1 : -1;
 #else
     return -1;
 #endif
@@ -151,16 +142,17 @@ bool areaResizeToPlanes(const Mat& image, Size dsize, float* const planes[3])
 {
     CV_TRACE_FUNCTION();
     CV_Assert(image.depth() == CV_8U && image.dims == 2);
-    // cv::resize may hand this case to IPP when inexact IPP results are allowed.
-    if (ipp::useIPP_NotExact())
+    const int rounding = areaResizeRounding();
+    // Unknown rounding, or cv::resize would hand this case to IPP (inexact results allowed).
+    if (rounding < 0 || ipp::useIPP_NotExact())
         return false;
     Taps xt, yt;
     if (!plan(image, dsize, xt, yt))
         return false;
-    const int rounding = areaResizeRounding();
-    if (rounding < 0)
-        return false;
-    run(image, dsize, xt, yt, area_resize::Rounding{(rounding & 1) != 0, (rounding & 2) != 0}, planes);
+    const area_resize::Job job{&image, dsize, &xt, &yt, {planes[0], planes[1], planes[2]}, rounding == 1};
+    const ResizeRows resizeRows = resizeRowsHere();
+    parallel_for_(Range(0, dsize.height), [&](const Range& rows) { resizeRows(job, rows); },
+                  std::min(dsize.height, std::max(1, getNumThreads())));
     return true;
 }
 

@@ -23,17 +23,10 @@ struct Taps
     std::vector<float> weight;
 };
 
-//! How the linked OpenCV rounds acc + a * b in its area sums: along the rows (each source row's
-//! weighted pixels) and down the columns (the weighted row sums), each either rounded twice
-//! (product, then sum) or fused into one rounding. Which one depends on how that OpenCV was
-//! compiled: area_resize.cpp reads it from that OpenCV's build information (areaResizeRounding()).
-struct Rounding
-{
-    bool fusedRows, fusedColumns;
-};
-
 //! A resize to run: an 8-bit image with 1, 3 or 4 channels, shrunk to dsize, written as floats
 //! into three planes of dsize (RGB: BGR(A) channel c into plane 2 - c, gray into all three).
+//! @p fused: whether every acc + a * b of the sums is fused into one rounding, as the linked
+//! OpenCV rounds them (area_resize.cpp reads that from its build information), or rounded twice.
 struct Job
 {
     const Mat* src;
@@ -41,7 +34,7 @@ struct Job
     const Taps* x;
     const Taps* y;
     float* planes[3];
-    Rounding rounding;
+    bool fused;
 };
 
 }}}} // namespace cv::mlsd::detail::area_resize

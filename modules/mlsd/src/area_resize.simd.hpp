@@ -15,8 +15,8 @@
 // sums are transposed back for the column sums.
 //
 // How OpenCV rounds acc + a * b there (separately or fused) depends on how it was compiled;
-// the kernels take it as template arguments (Job::rounding, which area_resize.cpp asks the
-// linked OpenCV for), and the pragma below keeps the compiler from fusing anything of its own
+// the kernels take it as a template argument (Job::fused, which area_resize.cpp reads from the
+// linked OpenCV's build information), and the pragma below keeps the compiler from fusing anything of its own
 // accord.
 
 #include "area_resize.hpp"
@@ -102,7 +102,7 @@ inline void transpose(v_float32 v[N])
 }
 #endif
 
-template <bool FUSED_ROWS, bool FUSED_COLUMNS>
+template <bool FUSED>
 class RowKernel
 {
     struct Chunk
@@ -114,7 +114,7 @@ class RowKernel
 public:
     explicit RowKernel(const Job& job)
         : job_(job), src_(*job.src), cn_(src_.channels()), outCn_(cn_ == 1 ? 1 : 3),
-          values_(job.dsize.width * outCn_), padded_(alignSize(values_, N)), rowSums_(size_t(padded_) * N, 0.f),
+          padded_(alignSize(job.dsize.width * outCn_, N)), rowSums_(size_t(padded_) * N, 0.f),
           rows_(size_t(padded_) * N), sum_(padded_)
     {
         // The outputs in chunks whose source bytes, N floats each, stay in the L1 cache; a chunk
@@ -173,7 +173,7 @@ public:
                             v_store(rowSum + e, mul(beta, vx_load(rowValues + e)));
                     else
                         for (int e = 0; e < padded_; e += N)
-                            v_store(rowSum + e, mulAdd<FUSED_COLUMNS>(vx_load(rowSum + e), beta, vx_load(rowValues + e)));
+                            v_store(rowSum + e, mulAdd<FUSED>(vx_load(rowSum + e), beta, vx_load(rowValues + e)));
                     if (j + 1 == yt.offset[dy + 1])
                         store(dy);
                 }
@@ -222,7 +222,7 @@ private:
                 const v_float32 w = vx_setall_f32(xt.weight[k]);
                 s = lanes + size_t(N) * (xt.source[k] * cn_ - chunk.b0);
                 for (int c = 0; c < USED; c++)
-                    acc[c] = mulAdd<FUSED_ROWS>(acc[c], vx_load(s + N * c), w);
+                    acc[c] = mulAdd<FUSED>(acc[c], vx_load(s + N * c), w);
             }
             float* out = rowSums_.data() + size_t(N) * dx * USED;
             for (int c = 0; c < USED; c++)
@@ -280,7 +280,7 @@ private:
 
     const Job& job_;
     const Mat& src_;
-    const int cn_, outCn_, values_, padded_;
+    const int cn_, outCn_, padded_;
     std::vector<Chunk> chunks_;
     std::vector<float> lanes_;    // source byte b of the chunk's rows: lanes_[N * (b - b0) + r]
     std::vector<float> rowSums_;  // output value e of the block's rows: rowSums_[N * e + r]
@@ -294,15 +294,10 @@ bool available() { return true; }
 
 void resizeRows(const Job& job, const Range& rows)
 {
-    const Rounding r = job.rounding;
-    if (r.fusedRows && r.fusedColumns)
-        RowKernel<true, true>(job).run(rows);
-    else if (r.fusedRows)
-        RowKernel<true, false>(job).run(rows);
-    else if (r.fusedColumns)
-        RowKernel<false, true>(job).run(rows);
+    if (job.fused)
+        RowKernel<true>(job).run(rows);
     else
-        RowKernel<false, false>(job).run(rows);
+        RowKernel<false>(job).run(rows);
 }
 
 #else
