@@ -69,23 +69,8 @@ void BM_Detect(benchmark::State& state)
     state.counters["segments"] = double(lines.size());
 }
 
-// The official pred_lines() order, spelled out: the colour swap on the full image, then
-// cv::resize, then the planes; makeInputBlob gives the same blob without the full-image pass.
-void officialOrderBlob(const cv::Mat& img, cv::Size size, cv::Mat& blob)
-{
-    cv::Mat rgb, resized;
-    cv::cvtColor(img, rgb, cv::COLOR_BGR2RGB);
-    cv::resize(rgb, resized, size, 0, 0, cv::INTER_AREA);
-    blob.create(4, std::vector<int>{1, 4, size.height, size.width}.data(), CV_32F);
-    std::vector<cv::Mat> u8;
-    cv::split(resized, u8);
-    for (int c = 0; c < 3; c++)
-        u8[c].convertTo(cv::Mat(size, CV_32F, blob.ptr<float>(0, c)), CV_32F);
-    cv::Mat(size, CV_32F, blob.ptr<float>(0, 3)).setTo(1.0);
-}
-
 // args: model index (its input size), threads, image (as BM_Detect), order (0: makeInputBlob,
-// 1: the official order above)
+// 1: makeInputBlobOfficialOrder, the official pred_lines() order spelled out)
 void BM_Preprocess(benchmark::State& state)
 {
     cv::setNumThreads(int(state.range(1)));
@@ -94,7 +79,7 @@ void BM_Preprocess(benchmark::State& state)
     cv::Mat blob;
     for (auto _ : state)
         if (state.range(3))
-            officialOrderBlob(img, cv::Size(S, S), blob);
+            cv::mlsd::detail::makeInputBlobOfficialOrder(img, cv::Size(S, S), 4, blob);
         else
             cv::mlsd::detail::makeInputBlob(img, cv::Size(S, S), 4, blob);
     state.SetLabel(std::to_string(S) + "x" + std::to_string(S) + (state.range(2) ? " from 4000x3000" : "") +

@@ -88,6 +88,11 @@ CV_EXPORTS Size networkInputSize(Size modelSize, const LineSegmentDetector::Para
 //! RGB(+ones) in 0..255, resized with INTER_AREA like the official pipeline.
 CV_EXPORTS void makeInputBlob(InputArray image, Size inputSize, int channels, Mat& blob);
 
+//! The same blob in the official pred_lines() order, spelled out (colour conversion of the full
+//! 8-bit image, cv::resize, the planes): the reference makeInputBlob is tested against and timed
+//! beside.
+CV_EXPORTS void makeInputBlobOfficialOrder(const Mat& image8u, Size inputSize, int channels, Mat& blob);
+
 //! area_resize.cpp: cv::resize(image, dst, dsize, 0, 0, INTER_AREA) for an 8-bit 1-, 3- or 4-channel
 //! image shrunk by fractional factors, bit for bit, written as floats into three planes of
 //! dsize (RGB: BGR(A) channel c into plane 2 - c, gray into all three). Returns false, having
@@ -96,7 +101,7 @@ CV_EXPORTS void makeInputBlob(InputArray image, Size inputSize, int channels, Ma
 CV_EXPORTS bool areaResizeToPlanes(const Mat& image, Size dsize, float* const planes[3]);
 
 //! area_resize.cpp: how the linked OpenCV rounds its INTER_AREA sums, read once from its build
-//! information: bit 0 fused along the rows, bit 1 fused down the columns; -1 where it is not known
+//! information: 0 each product rounded before its sum, 1 the two fused; -1 where it is not known
 //! (or this build has no kernels), and areaResizeToPlanes() then always returns false.
 CV_EXPORTS int areaResizeRounding();
 

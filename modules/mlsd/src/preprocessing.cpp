@@ -70,4 +70,20 @@ void makeInputBlob(InputArray _image, Size inputSize, int channels, Mat& blob)
         Mat(H, W, CV_32F, blob.ptr<float>(0, 3)).setTo(Scalar::all(1.0));
 }
 
+void makeInputBlobOfficialOrder(const Mat& image8u, Size inputSize, int channels, Mat& blob)
+{
+    CV_Assert(image8u.depth() == CV_8U && (channels == 3 || channels == 4));
+    static const int codes[] = {-1, COLOR_GRAY2RGB, -1, COLOR_BGR2RGB, COLOR_BGRA2RGB};
+    Mat rgb, resized;
+    cvtColor(image8u, rgb, codes[image8u.channels()]);
+    resize(rgb, resized, inputSize, 0, 0, INTER_AREA);
+    blob.create(4, std::vector<int>{1, channels, inputSize.height, inputSize.width}.data(), CV_32F);
+    std::vector<Mat> u8;
+    split(resized, u8);
+    for (int c = 0; c < 3; c++)
+        u8[c].convertTo(Mat(inputSize, CV_32F, blob.ptr<float>(0, c)), CV_32F);
+    if (channels == 4)
+        Mat(inputSize, CV_32F, blob.ptr<float>(0, 3)).setTo(Scalar::all(1.0));
+}
+
 }}} // namespace cv::mlsd::detail

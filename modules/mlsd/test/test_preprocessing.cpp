@@ -1,8 +1,8 @@
 // This file is part of the mlsd module, an OpenCV contrib-style module.
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 
-// The input blob against the official pred_lines() order, spelled out here: BGR -> RGB on the
-// full image, INTER_AREA resize, floats, a plane of ones. Any faster makeInputBlob
+// The input blob against the official pred_lines() order (makeInputBlobOfficialOrder: BGR -> RGB
+// on the full image, INTER_AREA resize, floats, a plane of ones). Any faster makeInputBlob
 // (preprocessing.cpp) must give the same blob, bit for bit, for every image type and for
 // shrinking by whole and fractional factors and for enlarging: the parity with the official
 // lines rests on it.
@@ -15,16 +15,8 @@ namespace opencv_test { namespace {
 
 Mat officialBlob(const Mat& image8u, Size inputSize, int channels)
 {
-    static const int codes[] = {-1, COLOR_GRAY2RGB, -1, COLOR_BGR2RGB, COLOR_BGRA2RGB};
-    Mat rgb, resized;
-    cvtColor(image8u, rgb, codes[image8u.channels()]);
-    resize(rgb, resized, inputSize, 0, 0, INTER_AREA);
-    const int sz[] = {1, channels, inputSize.height, inputSize.width};
-    Mat blob(4, sz, CV_32F, Scalar(1));
-    std::vector<Mat> u8;
-    split(resized, u8);
-    for (int c = 0; c < 3; c++)
-        u8[c].convertTo(Mat(inputSize, CV_32F, blob.ptr<float>(0, c)), CV_32F);
+    Mat blob;
+    cv::mlsd::detail::makeInputBlobOfficialOrder(image8u, inputSize, channels, blob);
     return blob;
 }
 
