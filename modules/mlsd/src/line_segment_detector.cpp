@@ -60,29 +60,56 @@ LineSegmentDetector::Params LineSegmentDetector::Params::forEvaluation()
     return p;
 }
 
+namespace {
+
+// A field of Params::read(), left as it is where the node lacks it; bools are stored as ints.
+template <typename T>
+void readField(const FileNode& fn, const char* name, T& field)
+{
+    if (!fn[name].empty())
+        fn[name] >> field;
+}
+
+void readField(const FileNode& fn, const char* name, bool& field)
+{
+    int v = field;
+    readField(fn, name, v);
+    field = v != 0;
+}
+
+void readField(const FileNode& fn, const char* name, Size& field)
+{
+    std::vector<int> v;
+    readField(fn, name, v);
+    if (v.size() == 2)
+        field = Size(v[0], v[1]);
+}
+
+} // namespace
+
 void LineSegmentDetector::Params::read(const FileNode& fn)
 {
     if (fn.empty())
         return;
-    if (!fn["scoreThreshold"].empty()) fn["scoreThreshold"] >> scoreThreshold;
-    if (!fn["lengthThreshold"].empty()) fn["lengthThreshold"] >> lengthThreshold;
-    if (!fn["topK"].empty()) fn["topK"] >> topK;
-    if (!fn["refineEndpoints"].empty()) { int v = 0; fn["refineEndpoints"] >> v; refineEndpoints = v != 0; }
-    if (!fn["validateSegments"].empty()) { int v = 0; fn["validateSegments"] >> v; validateSegments = v != 0; }
-    if (!fn["validationAngle"].empty()) fn["validationAngle"] >> validationAngle;
-    if (!fn["nfaThreshold"].empty()) fn["nfaThreshold"] >> nfaThreshold;
-    if (!fn["fitToImage"].empty()) { int v = 0; fn["fitToImage"] >> v; fitToImage = v != 0; }
-    if (!fn["mergeAngle"].empty()) fn["mergeAngle"] >> mergeAngle;
-    if (!fn["mergeDistance"].empty()) fn["mergeDistance"] >> mergeDistance;
-    if (!fn["mergeOverlap"].empty()) fn["mergeOverlap"] >> mergeOverlap;
-    if (!fn["clipToImage"].empty()) { int v = 0; fn["clipToImage"] >> v; clipToImage = v != 0; }
-    if (!fn["inputSize"].empty()) { std::vector<int> v; fn["inputSize"] >> v; if (v.size() == 2) inputSize = Size(v[0], v[1]); }
-    if (!fn["keepAspectRatio"].empty()) { int v = 0; fn["keepAspectRatio"] >> v; keepAspectRatio = v != 0; }
-    if (!fn["backend"].empty()) fn["backend"] >> backend;
-    if (!fn["target"].empty()) fn["target"] >> target;
-    if (!fn["fastConvolution"].empty()) { int v = 0; fn["fastConvolution"] >> v; fastConvolution = v != 0; }
-    if (!fn["fastConvolutionKernel"].empty()) fn["fastConvolutionKernel"] >> fastConvolutionKernel;
-    if (!fn["precision"].empty()) fn["precision"] >> precision;
+    readField(fn, "scoreThreshold", scoreThreshold);
+    readField(fn, "lengthThreshold", lengthThreshold);
+    readField(fn, "topK", topK);
+    readField(fn, "refineEndpoints", refineEndpoints);
+    readField(fn, "validateSegments", validateSegments);
+    readField(fn, "validationAngle", validationAngle);
+    readField(fn, "nfaThreshold", nfaThreshold);
+    readField(fn, "fitToImage", fitToImage);
+    readField(fn, "mergeAngle", mergeAngle);
+    readField(fn, "mergeDistance", mergeDistance);
+    readField(fn, "mergeOverlap", mergeOverlap);
+    readField(fn, "clipToImage", clipToImage);
+    readField(fn, "inputSize", inputSize);
+    readField(fn, "keepAspectRatio", keepAspectRatio);
+    readField(fn, "backend", backend);
+    readField(fn, "target", target);
+    readField(fn, "fastConvolution", fastConvolution);
+    readField(fn, "fastConvolutionKernel", fastConvolutionKernel);
+    readField(fn, "precision", precision);
 }
 
 void LineSegmentDetector::Params::write(FileStorage& fs) const
