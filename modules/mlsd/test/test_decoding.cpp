@@ -7,6 +7,8 @@
 #include "test_precomp.hpp"
 #include "../src/mlsd_stages.hpp"
 
+#include <functional>
+
 namespace opencv_test { namespace {
 
 typedef cv::mlsd::LineSegmentDetector::Params Params;
@@ -183,26 +185,22 @@ TEST(Mlsd_Decode, rejects_bad_maps_and_params)
     EXPECT_THROW(cv::mlsd::decodeSegments(Mat(16, 16, CV_32F), Size(32, 32), Size(32, 32), p, lines), cv::Exception);
     Mat m = emptyMaps(16, 16);
     EXPECT_THROW(cv::mlsd::decodeSegments(m, Size(0, 32), Size(32, 32), p, lines), cv::Exception);
-    p.topK = 0;
-    EXPECT_THROW(cv::mlsd::decodeSegments(m, Size(32, 32), Size(32, 32), p, lines), cv::Exception);
-    p = Params();
-    p.scoreThreshold = 1.5f;
-    EXPECT_THROW(cv::mlsd::decodeSegments(m, Size(32, 32), Size(32, 32), p, lines), cv::Exception);
-    p = Params();
-    p.lengthThreshold = std::nanf("");
-    EXPECT_THROW(cv::mlsd::decodeSegments(m, Size(32, 32), Size(32, 32), p, lines), cv::Exception);
-    p = Params();
-    p.mergeAngle = 91.f;
-    EXPECT_THROW(cv::mlsd::decodeSegments(m, Size(32, 32), Size(32, 32), p, lines), cv::Exception);
-    p = Params();
-    p.mergeOverlap = -0.1f;
-    EXPECT_THROW(cv::mlsd::decodeSegments(m, Size(32, 32), Size(32, 32), p, lines), cv::Exception);
-    p = Params();
-    p.validationAngle = 0.f;
-    EXPECT_THROW(cv::mlsd::decodeSegments(m, Size(32, 32), Size(32, 32), p, lines), cv::Exception);
-    p = Params();
-    p.nfaThreshold = std::nanf("");
-    EXPECT_THROW(cv::mlsd::decodeSegments(m, Size(32, 32), Size(32, 32), p, lines), cv::Exception);
+    // One field out of its range at a time, the others the defaults.
+    const std::vector<std::pair<const char*, std::function<void(Params&)>>> bad = {
+        {"topK 0", [](Params& q) { q.topK = 0; }},
+        {"scoreThreshold 1.5", [](Params& q) { q.scoreThreshold = 1.5f; }},
+        {"lengthThreshold NaN", [](Params& q) { q.lengthThreshold = std::nanf(""); }},
+        {"mergeAngle 91", [](Params& q) { q.mergeAngle = 91.f; }},
+        {"mergeOverlap -0.1", [](Params& q) { q.mergeOverlap = -0.1f; }},
+        {"validationAngle 0", [](Params& q) { q.validationAngle = 0.f; }},
+        {"nfaThreshold NaN", [](Params& q) { q.nfaThreshold = std::nanf(""); }},
+    };
+    for (const auto& b : bad)
+    {
+        p = Params();
+        b.second(p);
+        EXPECT_THROW(cv::mlsd::decodeSegments(m, Size(32, 32), Size(32, 32), p, lines), cv::Exception) << b.first;
+    }
 }
 
 // Merging: three centres predicting one segment (a stack of near copies) and one predicting a
