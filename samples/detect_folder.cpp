@@ -326,14 +326,16 @@ int runFolder(const FolderJob& job)
             return;
         }
         cv::mlsd::LineSegmentDetector::Params params = job.params;
+        // The network input a reduced decode is measured against; per image (unknown here) with
+        // the ControlNet sizing, which then never reduces.
+        const cv::Size input = job.controlNetSize ? cv::Size()
+                             : params.inputSize.empty() ? lsd->getInputSize() : params.inputSize;
         for (size_t k; !failed && (k = next++) < todo.size();)
         {
             const std::string& rel = todo[k];
             const std::string path = cv::utils::fs::join(job.inputDir, rel);
             cv::Size fullSize;
             int scale = 1;
-            const cv::Size input = job.controlNetSize ? cv::Size()
-                                 : params.inputSize.empty() ? lsd->getInputSize() : params.inputSize;
             cv::Mat image = readImage(path, job.reducedDecode, input, params.keepAspectRatio, fullSize, scale);
             if (image.empty())
             {
