@@ -52,7 +52,7 @@ class BuildExt(build_ext):
         build = Path(self.build_temp).resolve() / "cmake"
         jobs = os.environ.get("MLSD_BUILD_JOBS") or str(os.cpu_count() or 1)
         subprocess.run(["cmake", "-S", str(REPO), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release",
-                        "-DMLSD_BUILD_TESTS=OFF", "-DMLSD_BUILD_SAMPLES=OFF", "-DMLSD_BUILD_PERF=OFF"], check=True)
+                        "-DMLSD_BUILD_TESTS=OFF", "-DMLSD_BUILD_APPS=OFF", "-DMLSD_BUILD_SAMPLES=OFF", "-DMLSD_BUILD_PERF=OFF"], check=True)
         subprocess.run(["cmake", "--build", str(build), "--target", "mlsd", "-j", jobs], check=True)
         return (build / "modules" / "mlsd" / SONAME).resolve()
 

@@ -1,7 +1,7 @@
 // mlsd_video: M-LSD on a video file or an image sequence, through cv::VideoCapture (videoio).
 //
-//   mlsd_video --model M.onnx --input VIDEO_OR_PATTERN --output VIDEO_OR_PATTERN
-//              [--max-frames N] [--fps F]
+//   mlsd_video --model=M.onnx --input=VIDEO_OR_PATTERN --output=VIDEO_OR_PATTERN
+//              [--max-frames=N] [--fps=F]
 //
 // Input: a video file, or an image sequence as a printf pattern (frames/img_%03d.png). Output: a
 // video (.avi: Motion-JPEG, written by OpenCV itself; other containers as the installed videoio
@@ -9,51 +9,51 @@
 // average FPS over the whole run (detection and drawing, reading and writing excluded) last.
 
 #include <opencv2/mlsd.hpp>
-#include "sample_utils.hpp"
 
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/videoio.hpp>
 
 #include <chrono>
 #include <cstdio>
+#include <iostream>
 #include <string>
 #include <vector>
 
-namespace {
+static const char* keys =
+    "{help h     |        | print this help }"
+    "{model      | <none> | M-LSD ONNX model, e.g. models/mlsd_320x320_tiny.onnx }"
+    "{input      | <none> | video file, or image sequence pattern such as frames/img_%03d.png }"
+    "{output     | <none> | .avi (Motion-JPEG) or another container videoio can write, or a pattern out_%03d.png }"
+    "{max-frames | -1     | stop after this many frames (-1: all) }"
+    "{fps        | 0      | frame rate written into an output video (0: the input's, else 25) }";
 
-using sample::die;
+static bool isPattern(const std::string& s) { return s.find('%') != std::string::npos; }
 
-const char* kUsage =
-    "usage: mlsd_video --model M.onnx --input VIDEO_OR_PATTERN --output VIDEO_OR_PATTERN [--max-frames N] [--fps F]\n"
-    "  --input    video file, or image sequence pattern such as frames/img_%03d.png\n"
-    "  --output   .avi (Motion-JPEG) or another container videoio can write, or a pattern out_%03d.png\n"
-    "  --max-frames N   stop after N frames (default: all)\n"
-    "  --fps F    frame rate written into an output video (default: the input's, else 25)\n";
-
-bool isPattern(const std::string& s) { return s.find('%') != std::string::npos; }
-
-} // namespace
+// One line on stderr and exit status 1.
+static int fail(const std::string& message)
+{
+    std::cerr << "mlsd_video: " << message << std::endl;
+    return 1;
+}
 
 int main(int argc, char** argv)
 {
-    sample::toolName() = "mlsd_video";
-    std::string model, input, output;
-    long maxFrames = -1;
-    double fps = 0;
-    sample::Args args(argc, argv);
-    while (args.next())
+    cv::CommandLineParser parser(argc, argv, keys);
+    parser.about("M-LSD on every frame of a video or an image sequence");
+    if (parser.has("help"))
     {
-        const std::string& a = args.flag();
-        if (a == "--model") model = args.value();
-        else if (a == "--input") input = args.value();
-        else if (a == "--output") output = args.value();
-        else if (a == "--max-frames") maxFrames = long(args.number());
-        else if (a == "--fps") fps = args.number();
-        else if (a == "-h" || a == "--help") { std::printf("%s", kUsage); return 0; }
-        else die("unknown argument '" + a + "' (see --help)", 2);
+        parser.printMessage();
+        return 0;
     }
-    if (model.empty() || input.empty() || output.empty())
-        die("--model, --input and --output are required (see --help)", 2);
+    const std::string model = parser.get<std::string>("model"), input = parser.get<std::string>("input"),
+                      output = parser.get<std::string>("output");
+    const int maxFrames = parser.get<int>("max-frames");
+    double fps = parser.get<double>("fps");
+    if (!parser.check())
+    {
+        parser.printErrors();
+        return 2;
+    }
 
     try
     {
@@ -61,7 +61,7 @@ int main(int argc, char** argv)
         cv::Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(model);
         cv::VideoCapture cap(input, isPattern(input) ? cv::CAP_IMAGES : cv::CAP_ANY);
         if (!cap.isOpened())
-            die("cannot open input '" + input + "' as a video or an image sequence");
+            return fail("cannot open input '" + input + "' as a video or an image sequence");
         if (fps <= 0)
             fps = cap.get(cv::CAP_PROP_FPS) > 0 ? cap.get(cv::CAP_PROP_FPS) : 25.0;
 
@@ -81,7 +81,7 @@ int main(int argc, char** argv)
                 const bool seq = isPattern(output);
                 const int fourcc = seq ? 0 : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
                 if (!writer.open(output, seq ? cv::CAP_IMAGES : cv::CAP_ANY, fourcc, fps, frame.size(), true))
-                    die("cannot open output '" + output + "' for writing");
+                    return fail("cannot open output '" + output + "' for writing");
             }
             writer.write(frame);
             totalMs += ms;
@@ -89,12 +89,12 @@ int main(int argc, char** argv)
             std::printf("frame %ld: %zu segments, %.1f ms, %.1f FPS\n", n, lines.size(), ms, 1000.0 / ms);
         }
         if (n == 0)
-            die("no frame could be read from '" + input + "'");
+            return fail("no frame could be read from '" + input + "'");
         std::printf("frames: %ld\naverage_fps: %.2f\n", n, 1000.0 * n / totalMs);
     }
     catch (const cv::Exception& e)
     {
-        die(e.err);
+        return fail(e.err);
     }
     return 0;
 }

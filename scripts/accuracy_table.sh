@@ -10,7 +10,7 @@ set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$repo/build}; models=${2:-${MLSD_MODELS_DIR:-$repo/models}}
 data=${3:-${MLSD_TEST_DATA_PATH:-$repo/../shared/testdata}}/wireframe49
-eval_cli="$build/samples/mlsd_eval"
+eval_cli="$build/apps/mlsd_eval"
 
 row() {  # label, then mlsd_eval arguments
   local label=$1; shift

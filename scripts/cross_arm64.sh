@@ -6,7 +6,7 @@
 #   scripts/cross_arm64.sh [--build-only]        (after scripts/setup.sh: models, test data)
 # The last line printed is `run: qemu-aarch64 -L <sysroot>`, the prefix that runs any aarch64
 # program of build-arm64/ here, e.g.
-#   qemu-aarch64 -L ~/.cache/mlsd/arm64/sysroot build-arm64/samples/mlsd_detect --model models/mlsd_320x320_tiny.onnx
+#   qemu-aarch64 -L ~/.cache/mlsd/arm64/sysroot build-arm64/apps/mlsd_detect --model models/mlsd_320x320_tiny.onnx
 #
 # The arm64 libraries (OpenCV 4.6, protobuf, ONNX, GoogleTest and what they need at run time) are
 # Debian's own packages, downloaded (apt-get download) and unpacked (dpkg-deb -x) into a sysroot
@@ -113,7 +113,7 @@ echo "cross_arm64: built in $(( $(date +%s) - t0 )) s"
 run=(qemu-aarch64 -L "$sysroot")
 if [ "$build_only" = 0 ]; then
   # The kernels this aarch64 build offers, and a detection through the sample as a user runs it.
-  "${run[@]}" "$build/samples/mlsd_detect" --model "$models/mlsd_320x320_tiny.onnx" --input "$data/images/building.jpg" \
+  "${run[@]}" "$build/apps/mlsd_detect" --model "$models/mlsd_320x320_tiny.onnx" --input "$data/images/building.jpg" \
     --json "$build/building.json" --output "$build/building.png"
   # Under the emulator a 320 x 320 tiny detection takes ~7 s (~200x native), so the tests run
   # here are those that run no more than a few small networks: the unit tests (decoding, params,

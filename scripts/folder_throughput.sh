@@ -7,7 +7,7 @@ set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 cd "$repo"
 rounds=${1:-3}
-cli=${BUILD_DIR:-build}/samples/mlsd_detect
+cli=${BUILD_DIR:-build}/apps/mlsd_detect
 models=${MLSD_MODELS_DIR:-models}
 data=${MLSD_TEST_DATA_PATH:-../shared/testdata}
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT

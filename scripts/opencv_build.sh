@@ -11,7 +11,7 @@
 # ${MLSD_OPENCV_CACHE:-~/.cache/mlsd}/opencv-<version>/build and installed into .../install,
 # outside the source tree (an install export may not name folders in it) and kept between clones:
 # a rerun only rebuilds what changed. Then the module, samples and tests are built against that
-# install in build-<version>/ (their RUNPATH names that OpenCV: build-4.10/samples/mlsd_detect
+# install in build-<version>/ (their RUNPATH names that OpenCV: build-4.10/apps/mlsd_detect
 # runs as it is) and, unless --no-tests, the test suite runs there, but the training tests (they
 # do not touch OpenCV), the dataset evaluations (the parity test checks the same lines in
 # seconds), the Slurm job array (its scripts do not touch OpenCV; folder mode's resume is
@@ -113,8 +113,8 @@ cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release -DOpenCV_DIR="$ocv_dir" 
   -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DMLSD_MODELS_DIR="$models" >"$build.cmake.log" 2>&1 ||
   { tail -30 "$build.cmake.log"; exit 1; }
 cmake --build "$build" -j "$jobs" >"$build.build.log" 2>&1 || { grep -E "error|Error" "$build.build.log" | head -30; exit 1; }
-grep -q "$prefix/lib.*/libopencv_core" < <(ldd "$build/samples/mlsd_detect") ||
-  { echo "opencv_build: build-$version/samples/mlsd_detect does not load OpenCV $upstream" >&2; exit 1; }
+grep -q "$prefix/lib.*/libopencv_core" < <(ldd "$build/apps/mlsd_detect") ||
+  { echo "opencv_build: build-$version/apps/mlsd_detect does not load OpenCV $upstream" >&2; exit 1; }
 echo "opencv_build: module built against OpenCV $upstream in build-$version ($(( $(date +%s) - t0 )) s)"
 
 # The Python package is built for the system OpenCV (beside Debian's cv2): the native suite runs it.

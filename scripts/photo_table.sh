@@ -72,7 +72,7 @@ echo "|---|---|---|---|---|"
 for m in mlsd_320x320_tiny mlsd_512x512_large; do
   for mode in full reduced; do
     rm -rf "$tmp/out" "$tmp/$mode.jsonl"  # a fresh run each time, not a resumed one
-    rate=$("$build/samples/mlsd_detect" --model "$models/$m.onnx" --input "$tmp/in" --output "$tmp/out" --no-draw \
+    rate=$("$build/apps/mlsd_detect" --model "$models/$m.onnx" --input "$tmp/in" --output "$tmp/out" --no-draw \
              --jobs 2 --json-lines "$tmp/$mode.jsonl" $([ $mode = reduced ] && echo --reduced-decode) 2>&1 >/dev/null |
            grep -o '[0-9.]* images/s' | tail -1 | cut -d' ' -f1)
     "$py" - "$tmp/$mode.jsonl" "$tmp/pred.json" <<'EOF'
@@ -81,7 +81,7 @@ out = [{"filename": r["image"], "lines": [[v / 8 for v in l] for l in r["lines"]
        for r in map(json.loads, open(sys.argv[1]))]
 json.dump(out, open(sys.argv[2], "w"))
 EOF
-    sap=$("$build/samples/mlsd_eval" --gt "$tmp/gt.json" --predictions "$tmp/pred.json" 2>/dev/null |
+    sap=$("$build/apps/mlsd_eval" --gt "$tmp/gt.json" --predictions "$tmp/pred.json" 2>/dev/null |
           sed -n 's/^sAP5: \([0-9.]*\) sAP10: \([0-9.]*\) sAP15: \([0-9.]*\)$/\1 \/ \2 \/ \3/p')
     # Parity: the lines of one run with both end points within one network-input pixel of a line
     # of the other, both ways.

@@ -12,7 +12,7 @@ img=/usr/share/doc/opencv-doc/examples/data/building.jpg
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
 measure() {  # prints "median_ms peak_MiB segments"
-  /usr/bin/time -f "%M" -o "$tmp/rss" "$build/samples/mlsd_detect" "$@" --repeat "$runs" --threads "$threads" >"$tmp/out"
+  /usr/bin/time -f "%M" -o "$tmp/rss" "$build/apps/mlsd_detect" "$@" --repeat "$runs" --threads "$threads" >"$tmp/out"
   awk -v rss="$(cat "$tmp/rss")" '/segments in/ { seg = $1 } /^median_ms:/ { ms = $2 } END { printf "%.1f %.0f %d\n", ms, rss / 1024, seg }' "$tmp/out"
 }
 
@@ -33,7 +33,7 @@ echo "| model | image | detect() ms | peak RSS MiB |"
 echo "|---|---|---|---|"
 for w in 434 868 1736 3472; do
   h=$((w * 600 / 868))
-  "$build/modules/mlsd/test/sample_check" sequence "$tmp" "$w" "$h" "$img"
+  "$build/checks/sample_check" sequence "$tmp" "$w" "$h" "$img"
   for key in 320x320_tiny 512x512_large; do
     read -r ms rss seg < <(measure --model "$models/mlsd_$key.onnx" --input "$tmp/seq_00.png")
     echo "| $key | ${w}x$h | $ms | $rss |"

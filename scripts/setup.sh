@@ -40,5 +40,5 @@ cmake --build "$build" -j "$jobs"
 MLSD_LIBRARY="$build/modules/mlsd/libopencv_mlsd.so.0" MLSD_PYTHON_BUILD_DIR="$build/python" \
   "$build/venv/bin/pip" install -q --no-build-isolation --no-index ./python
 
-"$build/samples/mlsd_detect" --model "$models/mlsd_512x512_large.onnx" --output "$build/building_lines.png"
+"$build/apps/mlsd_detect" --model "$models/mlsd_512x512_large.onnx" --output "$build/building_lines.png"
 echo "setup: done; the segments are drawn in $build/building_lines.png; Python: . $build/venv/bin/activate; import mlsd"

@@ -25,7 +25,7 @@ repo=$2 tmp=$3 rounds=$4
 shift 4
 list=("$@")
 [ ${#list[@]} -gt 0 ] || list=(mlsd_320x320_tiny.onnx mlsd_512x512_large.onnx)
-cli=$(realpath "${BUILD_DIR:-$repo/build}/samples/mlsd_detect")
+cli=$(realpath "${BUILD_DIR:-$repo/build}/apps/mlsd_detect")
 models=$(realpath "${MLSD_MODELS_DIR:-$repo/models}")
 export MLSD_DETECT=$cli
 n=$(find "$tmp/in" -type f | wc -l)

@@ -7,7 +7,7 @@
 # --tasks: array size (default 4), --cpus: CPUs per task (default 2; each task runs one detector
 # per CPU), --wait: return when the merge job has ended, with its exit status. INPUT and OUTPUT must be on a file system every node sees. Partition, account, time
 # limit and the like come from sbatch's own environment variables (SBATCH_PARTITION,
-# SBATCH_ACCOUNT, SBATCH_TIMELIMIT, ...). The tool is MLSD_DETECT, else build/samples/mlsd_detect
+# SBATCH_ACCOUNT, SBATCH_TIMELIMIT, ...). The tool is MLSD_DETECT, else build/apps/mlsd_detect
 # of this checkout, else mlsd_detect on PATH. Logs: OUTPUT/slurm/task-<i>.log (a requeued or
 # resubmitted task appends to its log) and OUTPUT/slurm/merge.log. Submitting the same run again
 # redoes only what is missing; prints "submitted: array JOB merge JOB" last.
@@ -35,8 +35,8 @@ shift 3
 command -v sbatch >/dev/null || die "sbatch not found (is this a Slurm login node?)"
 
 tool=${MLSD_DETECT:-}
-if [ -z "$tool" ] && [ -x "$here/../../build/samples/mlsd_detect" ]; then
-  tool=$(realpath "$here/../../build/samples/mlsd_detect")
+if [ -z "$tool" ] && [ -x "$here/../../build/apps/mlsd_detect" ]; then
+  tool=$(realpath "$here/../../build/apps/mlsd_detect")
 fi
 if [ -z "$tool" ]; then tool=$(command -v mlsd_detect) || die "no mlsd_detect: build it or set MLSD_DETECT"; fi
 [ -x "$tool" ] || die "cannot run '$tool'"

@@ -14,7 +14,7 @@
 // (percent, one decimal). Exit 0 on success; non-zero and a one-line message on bad input.
 
 #include <opencv2/mlsd.hpp>
-#include "sample_utils.hpp"
+#include "app_utils.hpp"
 #include <opencv2/mlsd/evaluation.hpp>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -35,42 +35,42 @@
 
 namespace {
 
-using sample::die;
-using sample::jsonString;
+using app::die;
+using app::jsonString;
 
-const char* kUsage =
-    "usage: mlsd_eval --gt valid.json --images DIR\n"
-    "                 (--model M.onnx [--preset default|official|eval] [--topk K] [--score S] [--length-map L]\n"
-    "                  [--clip on|off] [--validate on|off] [--fit on|off] [--validation-angle A] [--nfa T]\n"
-    "                  [--merge D] [--merge-angle A] [--merge-overlap F] [--refine] [--aspect] [--size S]\n"
-    "                  [--precision fp32|int16]\n"
-    "                  | --predictions P.json | --method lsd|fld) [--predictions-out P.json]\n"
-    "  --gt J            ground truth, L-CNN's valid.json: [{\"filename\", \"width\", \"height\", \"lines\": [[x1,y1,x2,y2],...]}]\n"
-    "  --images DIR      folder holding the images named in the ground truth\n"
-    "  --model M         evaluate an M-LSD model through cv::mlsd::LineSegmentDetector\n"
-    "  --preset P        default (the detector's defaults: the official segments, validated, merged,\n"
-    "                    clipped), official (or display: Params::official(), the official pipeline's\n"
-    "                    display settings: top-K 200, score > 0.10, length > 20 map px) or eval\n"
-    "                    (Params::forEvaluation(): top-K 1000, score > 0, no length threshold: the\n"
-    "                    settings that reproduce the paper's sAP)\n"
-    "  --topk/--score/--length-map  override the preset (length in output-map px, as mlsd_detect)\n"
-    "  --clip on|off     clip segments to the image (Params::clipToImage; default: the preset's)\n"
-    "  --validate on|off validation against the image (Params::validateSegments; default: the preset's)\n"
-    "  --fit on|off      move segments onto the edges their pixels fit (Params::fitToImage; default: the preset's)\n"
-    "  --validation-angle A, --nfa T   Params::validationAngle (degrees), Params::nfaThreshold\n"
-    "  --merge D         merging of near duplicates at D network-input px (Params::mergeDistance, 0: off;\n"
-    "                    default: the preset's); --merge-angle A (degrees), --merge-overlap F likewise\n"
-    "  --refine          average end points over the centre's 3x3 neighbours (Params::refineEndpoints)\n"
-    "  --aspect          run at the image's aspect ratio (Params::keepAspectRatio)\n"
-    "  --size S          run the network at S x S instead of the model's size (Params::inputSize)\n"
-    "  --precision P     fp32 (default) or int16 (Params::precision)\n"
-    "  --predictions P   evaluate saved predictions: [{\"filename\", \"lines\": [...], \"scores\": [...]}]\n"
-    "  --method lsd|fld  evaluate cv::createLineSegmentDetector (ranked by NFA, LSD_REFINE_ADV) or\n"
-    "                    cv::ximgproc::createFastLineDetector (ranked by length)\n"
-    "  --predictions-out P   save the predictions evaluated, in the --predictions form\n"
-    "Besides sAP and FH-tol it prints the operating point (precision, recall and F of all predictions at\n"
-    "the sAP^10 match rule, no score sweep) and the near-duplicate rate (cv::mlsd::countNearDuplicates:\n"
-    "3 degrees, 2 image px, 50% overlap).\n";
+// The flags (cv::CommandLineParser keys; app::CommandLine also takes "--key value"). Help text
+// holds no '|', '{' or '}': the parser splits on them.
+const char* kKeys =
+    "{help h          | false   | print this help }"
+    "{gt              |         | ground truth, L-CNN's valid.json: an array of objects with filename, width, height and lines as [[x1,y1,x2,y2],...]; required }"
+    "{images          |         | folder holding the images named in the ground truth (with --model and --method) }"
+    "{model           |         | evaluate an M-LSD model through cv::mlsd::LineSegmentDetector }"
+    "{preset          | default | default (the detector's defaults: the official segments, validated, merged, clipped), official (or display: Params::official(), the official pipeline's display settings: top-K 200, score > 0.10, length > 20 map px) or eval (Params::forEvaluation(): top-K 1000, score > 0, no length threshold: the settings that reproduce the paper's sAP) }"
+    "{topk            |         | override the preset's top-K }"
+    "{score           |         | override the preset's score threshold }"
+    "{length-map      |         | override the preset's length threshold, in output-map px as mlsd_detect }"
+    "{clip            |         | on or off: clip segments to the image (Params::clipToImage; default: the preset's) }"
+    "{validate        |         | on or off: validation against the image (Params::validateSegments; default: the preset's) }"
+    "{fit             |         | on or off: move segments onto the edges their pixels fit (Params::fitToImage; default: the preset's) }"
+    "{validation-angle |        | Params::validationAngle (degrees) }"
+    "{nfa             |         | Params::nfaThreshold }"
+    "{merge           |         | merging of near duplicates at D network-input px (Params::mergeDistance, 0: off; default: the preset's) }"
+    "{merge-angle     |         | Params::mergeAngle (degrees) }"
+    "{merge-overlap   |         | Params::mergeOverlap }"
+    "{refine          | false   | average end points over the centre's 3x3 neighbours (Params::refineEndpoints) }"
+    "{aspect          | false   | run at the image's aspect ratio (Params::keepAspectRatio) }"
+    "{size            | 0       | run the network at S x S instead of the model's size (Params::inputSize) }"
+    "{precision       | fp32    | fp32 or int16 (Params::precision) }"
+    "{predictions     |         | evaluate saved predictions: an array of objects with filename, lines and scores }"
+    "{method          |         | lsd: cv::createLineSegmentDetector (ranked by NFA, LSD_REFINE_ADV); fld: cv::ximgproc::createFastLineDetector (ranked by length) }"
+    "{predictions-out |         | save the predictions evaluated, in the --predictions form }";
+
+const char* kAbout =
+    "mlsd_eval: structural AP (L-CNN's sAP^5/10/15) and FH-tol of a line detector on a dataset in L-CNN's\n"
+    "valid.json form: one of --model, --predictions, --method. Besides sAP and FH-tol it prints the\n"
+    "operating point (precision, recall and F of all predictions at the sAP^10 match rule, no score sweep)\n"
+    "and the near-duplicate rate (cv::mlsd::countNearDuplicates: 3 degrees, 2 image px, 50% overlap).\n"
+    "Flags take --key value or --key=value.";
 
 // "on" / "off" (also 1 / 0) for a flag's value.
 bool onOff(const std::string& v, const std::string& flag)
@@ -132,43 +132,19 @@ struct Entry
 
 int main(int argc, char** argv)
 {
-    sample::toolName() = "mlsd_eval";
-    std::string gtPath, imagesDir, model, predictionsIn, predictionsOut, method, preset = "default";
-    double topk = -1, score = -1, length = -1;
-    bool refine = false, aspect = false;
-    std::string precision = "fp32", clip, validate, fit;
-    int size = 0;
-    double merge = -1, mergeAngle = -1, mergeOverlap = -1, validationAngle = -1, nfa = 0;
-    bool nfaGiven = false;
-    sample::Args args(argc, argv);
-    while (args.next())
-    {
-        const std::string& a = args.flag();
-        if (a == "--gt") gtPath = args.value();
-        else if (a == "--images") imagesDir = args.value();
-        else if (a == "--model") model = args.value();
-        else if (a == "--preset") preset = args.value();
-        else if (a == "--topk") topk = args.number();
-        else if (a == "--score") score = args.number();
-        else if (a == "--length-map") length = args.number();
-        else if (a == "--clip") clip = args.value();
-        else if (a == "--validate") validate = args.value();
-        else if (a == "--fit") fit = args.value();
-        else if (a == "--validation-angle") validationAngle = args.number();
-        else if (a == "--nfa") { nfa = args.number(); nfaGiven = true; }
-        else if (a == "--merge") merge = args.number();
-        else if (a == "--merge-angle") mergeAngle = args.number();
-        else if (a == "--merge-overlap") mergeOverlap = args.number();
-        else if (a == "--refine") refine = true;
-        else if (a == "--aspect") aspect = true;
-        else if (a == "--precision") precision = args.value();
-        else if (a == "--size") size = int(args.number());
-        else if (a == "--predictions") predictionsIn = args.value();
-        else if (a == "--predictions-out") predictionsOut = args.value();
-        else if (a == "--method") method = args.value();
-        else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
-        else die("unknown argument '" + a + "' (see --help)", 2);
-    }
+    app::toolName() = "mlsd_eval";
+    const app::CommandLine cl(argc, argv, kKeys, kAbout);
+    const std::string gtPath = cl.text("gt"), imagesDir = cl.text("images"), model = cl.text("model"),
+                      predictionsIn = cl.text("predictions"), predictionsOut = cl.text("predictions-out"),
+                      method = cl.text("method"), preset = cl.text("preset"), precision = cl.text("precision"),
+                      clip = cl.text("clip"), validate = cl.text("validate"), fit = cl.text("fit");
+    const bool refine = cl.has("refine"), aspect = cl.has("aspect"), nfaGiven = cl.has("nfa");
+    const int size = int(cl.number("size"));
+    // -1: the preset's value.
+    auto numberOr = [&cl](const char* key) { return cl.has(key) ? cl.number(key) : -1.0; };
+    const double topk = numberOr("topk"), score = numberOr("score"), length = numberOr("length-map"),
+                 merge = numberOr("merge"), mergeAngle = numberOr("merge-angle"), mergeOverlap = numberOr("merge-overlap"),
+                 validationAngle = numberOr("validation-angle"), nfa = nfaGiven ? cl.number("nfa") : 0;
     if (gtPath.empty())
         die("--gt is required (see --help)", 2);
     if (int(!model.empty()) + int(!predictionsIn.empty()) + int(!method.empty()) != 1)

@@ -12,7 +12,7 @@
 
 #include <opencv2/mlsd.hpp>
 #include "detect_folder.hpp"
-#include "sample_utils.hpp"
+#include "app_utils.hpp"
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/core/utils/filesystem.hpp>
 
@@ -27,57 +27,49 @@
 
 namespace {
 
-using sample::die;
-using sample::jsonString;
+using app::die;
+using app::jsonString;
 
 const char* kDefaultImage = "/usr/share/doc/opencv-doc/examples/data/building.jpg";
 
-const char* kUsage =
-    "usage: mlsd_detect --model M.onnx [--input IMG] [--output out.png] [--json out.json] [--line-map map.png]\n"
-    "                   [--squares] [--top-squares N] [--preset official|controlnet] [--score S] [--length-map L]\n"
-    "                   [--topk K] [--no-clip] [--size S] [--aspect] [--repeat N] [--threads T] [--kernel K]\n"
-    "                   [--precision fp32|int16]\n"
-    "       mlsd_detect --model M.onnx --input DIR --output DIR [--jobs N] [--shard i/n]\n"
-    "                   [--json-lines out.jsonl] [--line-map] [--no-draw] [--reduced-decode] [--squares]\n"
-    "                   [other flags as above]\n"
-    "  --model M     M-LSD ONNX model (e.g. models/mlsd_512x512_large.onnx)\n"
-    "  --input IMG   image to read (default: OpenCV's building.jpg from Debian's opencv-doc), or a folder\n"
-    "  --output P    write the image with the segments (and the best square) drawn (PNG, JPEG, ...)\n"
-    "  --json J      write {\"image\", \"width\", \"height\", \"model\", \"lines\": [[x1, y1, x2, y2, score], ...]}\n"
-    "                (with --squares also \"squares\": [[[x,y] x 4], ...] and \"square_scores\", best first)\n"
-    "  --line-map P  write the ControlNet-style line map: white 1-px segments on black, the image's size\n"
-    "  --squares     the official box mode (pred_squares): draw the best square, list all in the JSON\n"
-    "  --top-squares N  draw the N best squares (implies --squares)\n"
-    "  --preset P    official: the official pipeline's output exactly (Params::official(): length > 20\n"
-    "                map px, no validation, no merging, unclipped); controlnet: ControlNet's annotator\n"
-    "                settings on it (score 0.1, length 0.1, top-K 200, 512x512 input), with --aspect its\n"
-    "                sizing (short side 512, sides multiples of 64). Default: the drop-in decode (the\n"
-    "                official segments validated against the image, one per line, clipped)\n"
-    "  --score S     keep centres whose score is > S (default 0.10)\n"
-    "  --length-map L  keep segments longer than L output-map pixels, the official pipeline's unit\n"
-    "                (default 10, official 20; that is 2*L pixels of the network input)\n"
-    "  --topk K      consider the K best centres (default 200)\n"
-    "  --no-clip     keep segments exactly as the official pipeline returns them, unclipped\n"
-    "  --size S      run the network at S x S (multiple of 32) instead of the model's size\n"
-    "  --aspect      run at the image's aspect ratio (longer side kept) instead of stretching\n"
-    "  --repeat N    time N detect() calls after 3 warm-ups; prints 'median_ms: <v>' last\n"
-    "  --threads T   cv::setNumThreads(T) before detecting (folder mode with --jobs > 1: default 1)\n"
-    "  --precision P fp32 (default) or int16 (Params::precision: the 3x3 convolutions on 16-bit integers,\n"
-    "                lossy, needs AVX-512 VNNI; doc/performance.md has its speed and accuracy)\n"
-    "  --kernel K    the fast convolution's kernel (Params::fastConvolutionKernel): auto (default), stock\n"
-    "                (cv::dnn's own layers), or one this build and CPU have:";  // the list follows, at run time
+// The flags (cv::CommandLineParser keys; app::CommandLine also takes "--key value"). Help text
+// holds no '|', '{' or '}': the parser splits on them.
+std::string keys()
+{
+    std::string kernels;
+    for (const cv::String& k : cv::mlsd::getFastConvolutionKernels())
+        kernels += " " + k;
+    return
+        "{help h       | false | print this help }"
+        "{model        |       | M-LSD ONNX model (e.g. models/mlsd_512x512_large.onnx); required }"
+        "{input        | " + std::string(kDefaultImage) + " | image to read (default: OpenCV's building.jpg from Debian's opencv-doc), or a folder (folder mode) }"
+        "{output       |       | write the image with the segments (and the best square) drawn; folder mode: the output folder }"
+        "{json         |       | write a JSON object: image, width, height, model, lines as [[x1, y1, x2, y2, score], ...] (with --squares also squares and square_scores, best first) }"
+        "{line-map     |       | write the ControlNet-style line map (white 1-px segments on black, the image's size) to this file; folder mode: no value, a <rel>.linemap.png per image }"
+        "{squares      | false | the official box mode (pred_squares): draw the best square, list all in the JSON }"
+        "{top-squares  | 0     | draw the N best squares (implies --squares) }"
+        "{preset       |       | official: the official pipeline's output exactly (Params::official()); controlnet: ControlNet's annotator settings (score 0.1, length 0.1, top-K 200, 512x512 input), with --aspect its sizing (short side 512, sides multiples of 64). Default: the drop-in decode (the official segments validated against the image, one per line, clipped) }"
+        "{score        |       | keep centres whose score is > S (default 0.10) }"
+        "{length-map   |       | keep segments longer than L output-map pixels, the official pipeline's unit (default 10, official 20; 2*L pixels of the network input) }"
+        "{topk         |       | consider the K best centres (default 200) }"
+        "{no-clip      | false | keep segments exactly as the official pipeline returns them, unclipped }"
+        "{size         |       | run the network at S x S (multiple of 32) instead of the model's size }"
+        "{aspect       | false | run at the image's aspect ratio (longer side kept) instead of stretching }"
+        "{repeat       | 0     | time N detect() calls after 3 warm-ups; prints 'median_ms: <v>' last }"
+        "{threads      | -1    | cv::setNumThreads(T) before detecting (folder mode with --jobs > 1: default 1) }"
+        "{precision    | fp32  | fp32 or int16 (Params::precision: the 3x3 convolutions on 16-bit integers, lossy, needs AVX-512 VNNI; doc/performance.md has its speed and accuracy) }"
+        "{kernel       |       | the fast convolution's kernel (Params::fastConvolutionKernel): auto (default), stock (cv::dnn's own layers), or one this build and CPU have:" + kernels + " }"
+        "{jobs         | 1     | folder mode: N detectors on N threads }"
+        "{shard        | 0/1   | folder mode: only every n-th image from the i-th (i/n, 0 <= i < n), for splitting a dataset across machines }"
+        "{json-lines   |       | folder mode: append one JSON object per image (image: its path below --input, width, height, lines, scores) to this file }"
+        "{no-draw      | false | folder mode: no drawn images }"
+        "{reduced-decode | false | folder mode: decode a JPEG at 1/2, 1/4 or 1/8 (IMREAD_REDUCED_*) when its sides are at least 2, 4 or 8 times the network input's; lines, line maps and JSON stay in the full image's pixels. Lossy: doc/performance.md has its effect }";
+}
 
-const char* kUsageFolder =
-    "\nfolder mode (--input is a folder; every .jpg/.jpeg/.png/.webp/.bmp below it, sorted):\n"
-    "  --output DIR  per image <rel>.segments.png (drawn) and/or <rel>.linemap.png, rel = its path below --input\n"
-    "  --jobs N      N detectors on N threads (default 1)\n"
-    "  --shard i/n   only every n-th image from the i-th (0 <= i < n), for splitting a dataset across machines\n"
-    "  --json-lines J  append {\"image\": rel, \"width\", \"height\", \"lines\", \"scores\"} per image\n"
-    "  --line-map    write line maps; --no-draw: no drawn images\n"
-    "  --reduced-decode  decode a JPEG at 1/2, 1/4 or 1/8 (IMREAD_REDUCED_*) when its sides are at least\n"
-    "                2, 4 or 8 times the network input's; lines, line maps and JSON stay in the full image's\n"
-    "                pixels, the drawn image is the decoded one. Lossy: doc/performance.md has its effect\n"
-    "  A rerun with the same flags resumes: complete images are skipped, nothing is written twice.\n";
+const char* kAbout =
+    "mlsd_detect: line segments (and boxes) in one image, or in every .jpg/.jpeg/.png/.webp/.bmp below a folder\n"
+    "(folder mode: per image <rel>.segments.png and/or <rel>.linemap.png below --output; a rerun with the same\n"
+    "flags resumes, nothing is written twice). Flags take --key value or --key=value.";
 
 // The kernel detect() runs with @p p, as --repeat reports it.
 std::string kernelName(const cv::mlsd::LineSegmentDetector::Params& p)
@@ -109,47 +101,19 @@ void parseShard(const std::string& v, int& index, int& count)
 
 int main(int argc, char** argv)
 {
-    sample::toolName() = "mlsd_detect";
-    std::string model, input = kDefaultImage, output, json, lineMap, preset, kernel, precision;
+    app::toolName() = "mlsd_detect";
+    const app::CommandLine cl(argc, argv, keys(), kAbout, {"line-map"});
+    const std::string model = cl.text("model"), input = cl.text("input"), output = cl.text("output"),
+                      json = cl.text("json"), lineMap = cl.text("line-map"), preset = cl.text("preset"),
+                      kernel = cl.text("kernel"), precision = cl.text("precision");
+    const bool lineMapFlag = cl.has("line-map") && lineMap.empty(), noDraw = cl.has("no-draw"),
+               squaresMode = cl.has("squares") || cl.has("top-squares"), reducedDecode = cl.has("reduced-decode");
+    const int repeat = int(cl.number("repeat")), threads = int(cl.number("threads")), topSquares = int(cl.number("top-squares"));
+    app::FolderJob folder;
+    folder.jobs = int(cl.number("jobs"));
+    parseShard(cl.text("shard"), folder.shardIndex, folder.shardCount);
+    folder.jsonLines = cl.text("json-lines");
     cv::mlsd::LineSegmentDetector::Params params;
-    int repeat = 0, threads = -1, topSquares = 0;
-    bool lineMapFlag = false, noDraw = false, squaresMode = false, reducedDecode = false;
-    sample::FolderJob folder;
-    // Flags that change the defaults are applied after the preset, whatever their order.
-    std::vector<std::pair<std::string, double>> overrides;
-    sample::Args args(argc, argv);
-    while (args.next())
-    {
-        const std::string& a = args.flag();
-        if (a == "--model") model = args.value();
-        else if (a == "--line-map") { if (args.hasValue()) lineMap = args.value(); else lineMapFlag = true; }
-        else if (a == "--squares") squaresMode = true;
-        else if (a == "--top-squares") { topSquares = int(args.number()); squaresMode = true; }
-        else if (a == "--preset") preset = args.value();
-        else if (a == "--jobs") folder.jobs = int(args.number());
-        else if (a == "--shard") parseShard(args.value(), folder.shardIndex, folder.shardCount);
-        else if (a == "--json-lines") folder.jsonLines = args.value();
-        else if (a == "--no-draw") noDraw = true;
-        else if (a == "--reduced-decode") reducedDecode = true;
-        else if (a == "--input") input = args.value();
-        else if (a == "--output") output = args.value();
-        else if (a == "--json") json = args.value();
-        else if (a == "--score" || a == "--length-map" || a == "--topk" || a == "--size") overrides.emplace_back(a, args.number());
-        else if (a == "--no-clip" || a == "--aspect") overrides.emplace_back(a, 0);
-        else if (a == "--repeat") repeat = int(args.number());
-        else if (a == "--threads") threads = int(args.number());
-        else if (a == "--kernel") kernel = args.value();
-        else if (a == "--precision") precision = args.value();
-        else if (a == "-h" || a == "--help")
-        {
-            std::cout << kUsage;
-            for (const cv::String& k : cv::mlsd::getFastConvolutionKernels())
-                std::cout << " " << k;
-            std::cout << kUsageFolder;
-            return 0;
-        }
-        else die("unknown argument '" + a + "' (see --help)", 2);
-    }
     if (model.empty())
         die("--model is required (see --help)", 2);
     if (repeat < 0)
@@ -169,19 +133,17 @@ int main(int argc, char** argv)
         params.fastConvolutionKernel = kernel;
     if (precision == "int16")
         params.precision = cv::mlsd::LineSegmentDetector::PRECISION_INT16;
-    else if (!precision.empty() && precision != "fp32")
+    else if (precision != "fp32")
         die("unknown precision '" + precision + "' (known: fp32, int16)", 2);
-    for (const auto& o : overrides)
-    {
-        if (o.first == "--score") params.scoreThreshold = float(o.second);
-        else if (o.first == "--length-map") params.lengthThreshold = float(2.0 * o.second);
-        else if (o.first == "--topk") params.topK = int(o.second);
-        else if (o.first == "--size") params.inputSize = cv::Size(int(o.second), int(o.second));
-        else if (o.first == "--no-clip") params.clipToImage = false;
-        // The annotator keeps the aspect ratio its own way (short side 512, multiples of 64).
-        else if (o.first == "--aspect" && preset == "controlnet") controlNetSize = true;
-        else if (o.first == "--aspect") params.keepAspectRatio = true;
-    }
+    // Flags that change the preset's values.
+    if (cl.has("score")) params.scoreThreshold = float(cl.number("score"));
+    if (cl.has("length-map")) params.lengthThreshold = float(2.0 * cl.number("length-map"));
+    if (cl.has("topk")) params.topK = int(cl.number("topk"));
+    if (cl.has("size")) params.inputSize = cv::Size(int(cl.number("size")), int(cl.number("size")));
+    if (cl.has("no-clip")) params.clipToImage = false;
+    // The annotator keeps the aspect ratio its own way (short side 512, multiples of 64).
+    if (cl.has("aspect") && preset == "controlnet") controlNetSize = true;
+    else if (cl.has("aspect")) params.keepAspectRatio = true;
 
     if (cv::utils::fs::isDirectory(input))
     {
@@ -205,10 +167,10 @@ int main(int argc, char** argv)
         try
         {
             // N detectors in parallel: each one's cv::dnn on one thread unless told otherwise.
-            sample::quietOpenCV(threads >= 0 ? threads : (folder.jobs > 1 ? 1 : -1));
+            app::quietOpenCV(threads >= 0 ? threads : (folder.jobs > 1 ? 1 : -1));
             if (!cv::utils::fs::createDirectories(output))
                 die("cannot create output folder '" + output + "'");
-            return sample::runFolder(folder);
+            return app::runFolder(folder);
         }
         catch (const cv::Exception& e)
         {
@@ -222,8 +184,8 @@ int main(int argc, char** argv)
 
     try
     {
-        sample::quietOpenCV(threads);
-        cv::Mat image = sample::readImageOrDie(input);
+        app::quietOpenCV(threads);
+        cv::Mat image = app::readImageOrDie(input);
         if (controlNetSize)
             params.inputSize = cv::mlsd::controlNetInputSize(image.size());
         cv::Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(model, params);
@@ -242,9 +204,9 @@ int main(int argc, char** argv)
             if (!f)
                 die("cannot write '" + json + "'");
             f << "{\"image\": " << jsonString(input) << ", \"width\": " << image.cols << ", \"height\": " << image.rows
-              << ", \"model\": " << jsonString(model) << ", " << sample::linesJson(lines, scores);
+              << ", \"model\": " << jsonString(model) << ", " << app::linesJson(lines, scores);
             if (squaresMode)
-                f << ", " << sample::squaresJson(squares, squareScores);
+                f << ", " << app::squaresJson(squares, squareScores);
             f << "}\n";
             if (!f)
                 die("writing '" + json + "' failed");
@@ -253,7 +215,7 @@ int main(int argc, char** argv)
         {
             cv::Mat canvas = image.clone();
             lsd->drawSegments(canvas, lines);
-            sample::drawSquares(canvas, squares, std::max(topSquares, 1));
+            app::drawSquares(canvas, squares, std::max(topSquares, 1));
             // JPEG at 90 keeps a drawn photo small; other formats ignore the setting.
             if (!cv::imwrite(output, canvas, {cv::IMWRITE_JPEG_QUALITY, 90}))
                 die("cannot write '" + output + "'");

@@ -1,11 +1,10 @@
 #!/usr/bin/env bash
-# CLI smoke test: mlsd_detect writes a decodable PNG and a JSON of the documented form on a
-# shared image, and refuses bad input with a non-zero exit and a one-line message.
+# mlsd_detect writes a decodable PNG and a JSON of the documented form on a shared image, takes
+# --key value and --key=value alike, and refuses bad input with a non-zero exit and a one-line message.
 set -u
 cli=$1; models=${MLSD_MODELS_DIR:-$2}; data=${MLSD_TEST_DATA_PATH:-$3}
-. "$(dirname "$0")/require_data.sh"; require_data "$models/mlsd_320x320_tiny.onnx" "$data/images/building.jpg"
+. "$(dirname "$0")/lib.sh"; require_data "$models/mlsd_320x320_tiny.onnx" "$data/images/building.jpg"
 out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
 
 "$cli" --model "$models/mlsd_320x320_tiny.onnx" --input "$data/images/building.jpg" \
        --output "$out/lines.png" --json "$out/lines.json" || fail "mlsd_detect exited $?"
@@ -27,4 +26,16 @@ check_refused "missing image" "$cli" --model "$models/mlsd_320x320_tiny.onnx" --
 check_refused "bad number" "$cli" --model "$models/mlsd_320x320_tiny.onnx" --score abc
 check_refused "bad score" "$cli" --model "$models/mlsd_320x320_tiny.onnx" --input "$data/images/building.jpg" --score 2
 check_refused "unknown flag" "$cli" --model "$models/mlsd_320x320_tiny.onnx" --frobnicate
+check_refused "missing value" "$cli" --model
+check_refused "stray argument" "$cli" --model "$models/mlsd_320x320_tiny.onnx" "$data/images/building.jpg"
+check_refused "bad number, = form" "$cli" --model="$models/mlsd_320x320_tiny.onnx" --topk=12abc
+
+# cv::CommandLineParser's --key=value form gives what --key value gives.
+"$cli" --model="$models/mlsd_320x320_tiny.onnx" --input="$data/images/building.jpg" --json="$out/eq.json" --score=0.10 \
+  >/dev/null || fail "the --key=value form exited $?"
+cmp -s "$out/lines.json" "$out/eq.json" || fail "the --key=value form gave another JSON"
+"$cli" --help >"$out/help" || fail "--help exited $?"
+for flag in --model --input --output --json --line-map --squares --preset --kernel --precision --jobs --shard --reduced-decode; do
+  grep -q -- "$flag\b" "$out/help" || fail "--help does not list $flag"
+done
 echo "PASS: mlsd_detect wrote $n segments and refused bad input"

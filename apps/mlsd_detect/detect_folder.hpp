@@ -7,7 +7,7 @@
 
 #include <string>
 
-namespace sample {
+namespace app {
 
 //! What one run of the folder mode does (set from mlsd_detect's flags).
 struct FolderJob
@@ -29,6 +29,6 @@ struct FolderJob
 //! are reported on stderr and counted; 1 when an output cannot be written).
 int runFolder(const FolderJob& job);
 
-} // namespace sample
+} // namespace app
 
 #endif

@@ -5,7 +5,7 @@
 #   precision_check.sh MLSD_EVAL MODELS_DIR DATA_DIR MODEL_KEY
 set -u
 cli=$1; models=${MLSD_MODELS_DIR:-$2}; data=${MLSD_TEST_DATA_PATH:-$3}; key=$4
-. "$(dirname "$0")/require_data.sh"; require_data "$models/mlsd_$key.onnx" "$data/wireframe49/valid.json"
+. "$(dirname "$0")/lib.sh"; require_data "$models/mlsd_$key.onnx" "$data/wireframe49/valid.json"
 run() {
   "$cli" --gt "$data/wireframe49/valid.json" --images "$data/wireframe49/images" \
          --model "$models/mlsd_$key.onnx" --preset eval --precision "$1" 2>"$tmp/err.txt" | tail -1

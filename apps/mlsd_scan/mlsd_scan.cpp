@@ -13,7 +13,7 @@
 // or the input is bad; 2 for bad usage.
 
 #include <opencv2/mlsd.hpp>
-#include "sample_utils.hpp"
+#include "app_utils.hpp"
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -24,19 +24,24 @@
 
 namespace {
 
-using sample::die;
+using app::die;
 
-const char* kUsage =
-    "usage: mlsd_scan --model M.onnx --input IMG --output OUT.png [--size WxH] [--corners out.png] [--threads T]\n"
-    "  --model M     M-LSD ONNX model (the box mode was tuned on the 512 models: mlsd_512x512_large.onnx)\n"
-    "  --input IMG   photo of a document, screen, board, ...\n"
-    "  --output P    the rectified quadrilateral\n"
-    "  --size WxH    output size (default: from the quadrilateral's side lengths)\n"
-    "  --corners P   also write the photo with the quadrilateral drawn\n"
-    "  --threads T   cv::setNumThreads(T)\n"
-    "  --min-score S    the best square is a document only when its score (the box mode's) is > S (default 0)\n"
-    "  --min-area A     ... when it covers at least A of the image's area (default 0.05)\n"
-    "  --max-aspect R   ... when its longer side is at most R times its shorter side (default 4)\n";
+// The flags (cv::CommandLineParser keys; app::CommandLine also takes "--key value").
+const char* kKeys =
+    "{help h     | false | print this help }"
+    "{model      |       | M-LSD ONNX model (the box mode was tuned on the 512 models: mlsd_512x512_large.onnx); required }"
+    "{input      |       | photo of a document, screen, board, ...; required }"
+    "{output     |       | the rectified quadrilateral; required }"
+    "{size       |       | output size WxH (default: from the quadrilateral's side lengths) }"
+    "{corners    |       | also write the photo with the quadrilateral drawn }"
+    "{threads    | -1    | cv::setNumThreads(T) }"
+    "{min-score  | 0     | the best square is a document only when its score (the box mode's) is > S }"
+    "{min-area   | 0.05  | ... when it covers at least this share of the image's area }"
+    "{max-aspect | 4     | ... when its longer side is at most R times its shorter side }";
+
+const char* kAbout =
+    "mlsd_scan: the best square of M-LSD's box mode rectified with a perspective warp, or 'no document'\n"
+    "(exit 1, nothing written) when it does not clear the three bars. Flags take --key value or --key=value.";
 
 double dist(cv::Point2f a, cv::Point2f b)
 {
@@ -71,34 +76,21 @@ std::vector<cv::Point2f> orderCorners(const std::vector<cv::Point>& q)
 
 int main(int argc, char** argv)
 {
-    sample::toolName() = "mlsd_scan";
-    std::string model, input, output, corners;
+    app::toolName() = "mlsd_scan";
+    const app::CommandLine cl(argc, argv, kKeys, kAbout);
+    const std::string model = cl.text("model"), input = cl.text("input"), output = cl.text("output"),
+                      corners = cl.text("corners");
+    const int threads = int(cl.number("threads"));
+    const double minScore = cl.number("min-score"), minArea = cl.number("min-area"), maxAspect = cl.number("max-aspect");
     cv::Size size;
-    int threads = -1;
-    double minScore = 0.0, minArea = 0.05, maxAspect = 4.0;
-    sample::Args args(argc, argv);
-    while (args.next())
+    if (cl.has("size"))
     {
-        const std::string& a = args.flag();
-        if (a == "--model") model = args.value();
-        else if (a == "--input") input = args.value();
-        else if (a == "--output") output = args.value();
-        else if (a == "--corners") corners = args.value();
-        else if (a == "--threads") threads = int(args.number());
-        else if (a == "--min-score") minScore = args.number();
-        else if (a == "--min-area") minArea = args.number();
-        else if (a == "--max-aspect") maxAspect = args.number();
-        else if (a == "--size")
-        {
-            const std::string v = args.value();
-            int w = 0, h = 0;
-            char tail = 0;
-            if (std::sscanf(v.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 1 || h < 1 || w > 16384 || h > 16384)
-                die("bad value '" + v + "' for --size (expected WxH, 1..16384 each)", 2);
-            size = cv::Size(w, h);
-        }
-        else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
-        else die("unknown argument '" + a + "' (see --help)", 2);
+        const std::string v = cl.text("size");
+        int w = 0, h = 0;
+        char tail = 0;
+        if (std::sscanf(v.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 1 || h < 1 || w > 16384 || h > 16384)
+            die("bad value '" + v + "' for --size (expected WxH, 1..16384 each)", 2);
+        size = cv::Size(w, h);
     }
     if (model.empty() || input.empty() || output.empty())
         die("--model, --input and --output are required (see --help)", 2);
@@ -109,8 +101,8 @@ int main(int argc, char** argv)
 
     try
     {
-        sample::quietOpenCV(threads);
-        cv::Mat image = sample::readImageOrDie(input);
+        app::quietOpenCV(threads);
+        cv::Mat image = app::readImageOrDie(input);
         cv::Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(model);
         std::vector<std::vector<cv::Point>> squares;
         std::vector<float> scores;
@@ -147,7 +139,7 @@ int main(int argc, char** argv)
         if (!corners.empty())
         {
             cv::Mat canvas = image.clone();
-            sample::drawSquares(canvas, squares, 1);
+            app::drawSquares(canvas, squares, 1);
             if (!cv::imwrite(corners, canvas))
                 die("cannot write '" + corners + "'");
         }

@@ -6,7 +6,7 @@
 #   python_check.sh pytest VENV SOURCE_DIR             python/tests in VENV (needs the models and data)
 set -eu
 mode=$1; venv=$2; src=$3
-. "$(dirname "$0")/require_data.sh"
+. "$(dirname "$0")/lib.sh"
 case $mode in
   install)
     lib=$4

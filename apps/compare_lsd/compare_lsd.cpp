@@ -10,7 +10,7 @@
 // on stderr.
 
 #include <opencv2/mlsd.hpp>
-#include "sample_utils.hpp"
+#include "app_utils.hpp"
 
 #include <opencv2/core/utils/filesystem.hpp>
 #include <opencv2/core/utils/logger.hpp>
@@ -29,18 +29,20 @@
 
 namespace {
 
-using sample::die;
+using app::die;
 
-const char* kUsage =
-    "usage: compare_lsd --models M1.onnx[,M2.onnx...] --input IMG_OR_DIR --output DIR [--runs N] [--panel-height H] [--ext png|jpg]\n"
-    "                   [--official]\n"
-    "  --models   comma-separated M-LSD ONNX models\n"
-    "  --input    an image, or a folder of images (jpg, jpeg, png, bmp, tif, tiff)\n"
-    "  --output   folder for <image>_compare.png and summary.md (created if missing)\n"
-    "  --runs N   time each method N times per image (after one untimed run), report the median (default 3)\n"
-    "  --panel-height H   height of each method's panel (default 360)\n"
-    "  --ext png|jpg      format of the comparison images (default png)\n"
-    "  --official         also each model with Params::official() (the official pipeline's output), before its default\n";
+// The flags (cv::CommandLineParser keys; app::CommandLine also takes "--key value").
+const char* kKeys =
+    "{help h       | false | print this help }"
+    "{models       |       | comma-separated M-LSD ONNX models; required }"
+    "{input        |       | an image, or a folder of images (jpg, jpeg, png, bmp, tif, tiff); required }"
+    "{output       |       | folder for <image>_compare.png and summary.md (created if missing); required }"
+    "{runs         | 3     | time each method N times per image (after one untimed run), report the median }"
+    "{panel-height | 360   | height of each method's panel }"
+    "{ext          | png   | format of the comparison images: png or jpg }"
+    "{official     | false | also each model with Params::official() (the official pipeline's output), before its default }";
+
+const char* kAbout = "compare_lsd: M-LSD models next to LSD (and FLD) on an image or a folder. Flags take --key value or --key=value.";
 
 int kPanelHeight = 360;  // each method's panel, the image scaled to this height (--panel-height)
 
@@ -129,25 +131,12 @@ cv::Mat panel(const cv::Mat& bgr, const std::vector<cv::Vec4f>& lines, const std
 
 int main(int argc, char** argv)
 {
-    sample::toolName() = "compare_lsd";
-    std::string models, input, output;
-    int runs = 3;
-    bool official = false;
-    std::string ext = "png";
-    sample::Args args(argc, argv);
-    while (args.next())
-    {
-        const std::string& a = args.flag();
-        if (a == "--models") models = args.value();
-        else if (a == "--input") input = args.value();
-        else if (a == "--output") output = args.value();
-        else if (a == "--runs") runs = int(args.number());
-        else if (a == "--panel-height") kPanelHeight = int(args.number());
-        else if (a == "--ext") ext = args.value();
-        else if (a == "--official") official = true;
-        else if (a == "-h" || a == "--help") { std::cout << kUsage; return 0; }
-        else die("unknown argument '" + a + "' (see --help)", 2);
-    }
+    app::toolName() = "compare_lsd";
+    const app::CommandLine cl(argc, argv, kKeys, kAbout);
+    const std::string models = cl.text("models"), input = cl.text("input"), output = cl.text("output"), ext = cl.text("ext");
+    const int runs = int(cl.number("runs"));
+    const bool official = cl.has("official");
+    kPanelHeight = int(cl.number("panel-height"));
     if (models.empty() || input.empty() || output.empty())
         die("--models, --input and --output are required (see --help)", 2);
     if (runs < 1)

@@ -4,7 +4,7 @@
 #   eval_check.sh MLSD_EVAL MODELS_DIR DATA_DIR MODEL_KEY PRESET SAP5 SAP10 SAP15
 set -u
 cli=$1; models=${MLSD_MODELS_DIR:-$2}; data=${MLSD_TEST_DATA_PATH:-$3}; key=$4; preset=$5
-. "$(dirname "$0")/require_data.sh"; require_data "$models/mlsd_$key.onnx" "$data/wireframe49/valid.json"
+. "$(dirname "$0")/lib.sh"; require_data "$models/mlsd_$key.onnx" "$data/wireframe49/valid.json"
 expected=("$6" "$7" "$8")
 out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
 set -o pipefail

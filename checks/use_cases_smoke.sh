@@ -4,9 +4,8 @@
 #   use_cases_smoke.sh squares|scan|linemap|folder TOOL SAMPLE_CHECK MODELS_DIR DATA_DIR
 set -u
 what=$1; cli=$2; check=$3; models=${MLSD_MODELS_DIR:-$4}; data=${MLSD_TEST_DATA_PATH:-$5}
-. "$(dirname "$0")/require_data.sh"; require_data "$models/mlsd_512x512_large.onnx" "$models/mlsd_320x320_tiny.onnx" "$data/images" "$data/wireframe49/images"
+. "$(dirname "$0")/lib.sh"; require_data "$models/mlsd_512x512_large.onnx" "$models/mlsd_320x320_tiny.onnx" "$data/images" "$data/wireframe49/images"
 out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
 large=$models/mlsd_512x512_large.onnx
 
 check_refused() {  # args: description, tool name, then the command

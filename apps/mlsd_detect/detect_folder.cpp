@@ -8,7 +8,7 @@
 //   and their files are skipped, so each image ends with exactly one line.
 
 #include "detect_folder.hpp"
-#include "sample_utils.hpp"
+#include "app_utils.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/core/utils/filesystem.hpp>
@@ -28,7 +28,7 @@
 #include <unistd.h>
 #endif
 
-namespace sample {
+namespace app {
 
 namespace {
 
@@ -447,4 +447,4 @@ int runFolder(const FolderJob& job)
     return 0;
 }
 
-} // namespace sample
+} // namespace app

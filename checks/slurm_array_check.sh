@@ -8,12 +8,11 @@
 #   slurm_array_check.sh MLSD_DETECT SAMPLE_CHECK MODELS_DIR DATA_DIR REPO
 # Skips (77) where Slurm cannot start here; fails instead under OPENCV_TEST_REQUIRE_DATA=1.
 set -euo pipefail
-fail() { echo "FAIL: $*"; exit 1; }
+. "$(dirname "$0")/lib.sh"
 tasks=4
 
 if [ "${1:-}" != --in-slurm ]; then
   cli=$1 check=$2 models=${MLSD_MODELS_DIR:-$3} data=${MLSD_TEST_DATA_PATH:-$4} repo=$5
-  . "$(dirname "$0")/require_data.sh"
   model=$models/mlsd_320x320_tiny.onnx
   require_data "$model" "$data/images" "$data/wireframe49/images"
   work=$(mktemp -d); trap 'rm -rf "$work"' EXIT

@@ -4,7 +4,7 @@
 #   training_export_check.sh MLSD_DETECT SOURCE_DIR MODELS_DIR DATA_DIR
 set -eu
 cli=$1; src=$2; models=${MLSD_MODELS_DIR:-$3}; data=${MLSD_TEST_DATA_PATH:-$4}
-. "$(dirname "$0")/require_data.sh"; require_data "$models/mlsd_320x320_tiny.onnx" "$data/images"
+. "$(dirname "$0")/lib.sh"; require_data "$models/mlsd_320x320_tiny.onnx" "$data/images"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 (cd "$src" && /usr/bin/python3 -m training.export "$models/mlsd_320x320_tiny.onnx" "$tmp/exported.onnx" >/dev/null)
 img="$data/images/building.jpg"

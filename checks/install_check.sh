@@ -4,11 +4,11 @@
 #   install_check.sh BUILD_DIR SOURCE_DIR MODELS_DIR
 set -eu
 build=$1; src=$2; models=${MLSD_MODELS_DIR:-$3}
-. "$(dirname "$0")/require_data.sh"; require_data "$models/mlsd_320x320_tiny.onnx"
+. "$(dirname "$0")/lib.sh"; require_data "$models/mlsd_320x320_tiny.onnx"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
 [ -f "$tmp/prefix/include/opencv4/opencv2/mlsd.hpp" ] || { echo "FAIL: header not installed"; exit 1; }
-cmake -S "$src/modules/mlsd/test/downstream" -B "$tmp/ds" -DCMAKE_PREFIX_PATH="$tmp/prefix" >/dev/null
+cmake -S "$src/checks/downstream" -B "$tmp/ds" -DCMAKE_PREFIX_PATH="$tmp/prefix" >/dev/null
 cmake --build "$tmp/ds" >/dev/null
 # As a user runs it: no LD_LIBRARY_PATH, and one OpenCV loaded (the one mlsd was built against).
 env -u LD_LIBRARY_PATH "$tmp/ds/downstream" "$models/mlsd_320x320_tiny.onnx"
@@ -22,14 +22,14 @@ echo "downstream loads $cores (mlsd was built with OpenCV_DIR=$built)"
 # The pkg-config file names the same OpenCV: a program built from it alone runs, loading one OpenCV.
 pcdir=$(dirname "$(find "$tmp/prefix" -name mlsd.pc | head -1)")
 # shellcheck disable=SC2046
-c++ -std=c++11 -o "$tmp/pc_downstream" "$src/modules/mlsd/test/downstream/main.cpp" $(PKG_CONFIG_PATH=$pcdir pkg-config --cflags --libs mlsd)
+c++ -std=c++11 -o "$tmp/pc_downstream" "$src/checks/downstream/main.cpp" $(PKG_CONFIG_PATH=$pcdir pkg-config --cflags --libs mlsd)
 env -u LD_LIBRARY_PATH "$tmp/pc_downstream" "$models/mlsd_320x320_tiny.onnx" >/dev/null ||
   { echo "FAIL: the program built from pkg-config mlsd does not run"; exit 1; }
 [ "$(opencvCores "$tmp/pc_downstream")" = "$cores" ] ||
   { echo "FAIL: pkg-config mlsd links another OpenCV than find_package(mlsd)"; exit 1; }
 # A project that already uses another OpenCV is refused with a message naming both (simulated:
 # the variables find_package(OpenCV) would have set for a 4.99).
-if cmake -S "$src/modules/mlsd/test/downstream" -B "$tmp/ds_other" -DCMAKE_PREFIX_PATH="$tmp/prefix" \
+if cmake -S "$src/checks/downstream" -B "$tmp/ds_other" -DCMAKE_PREFIX_PATH="$tmp/prefix" \
      -DOpenCV_FOUND=ON -DOpenCV_VERSION=4.99.0 -DOpenCV_DIR=/elsewhere >"$tmp/other.log" 2>&1; then
   echo "FAIL: find_package(mlsd) accepted a project that uses OpenCV 4.99"; exit 1
 fi
