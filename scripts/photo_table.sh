@@ -2,7 +2,7 @@
 # Photographs: what a 12-megapixel image costs detect() against building.jpg, and the folder mode
 # on photograph-sized JPEGs with and without --reduced-decode (its speed, its line parity with the
 # full decode, its sAP). Prints the Markdown tables of doc/performance.md ("Photographs").
-#   scripts/photo_table.sh [REPETITIONS]     (after scripts/setup.sh; default 5, medians)
+#   scripts/photo_table.sh [RUNS]     (after scripts/setup.sh; default 5, medians)
 # The JPEGs: the 49 development-set images enlarged 8 times per side (INTER_CUBIC, quality 95;
 # about 4000 x 2700, 11 megapixels); their lines are scaled back by 8 for the sAP against the
 # development set's ground truth.
@@ -20,34 +20,22 @@ echo "CPU: $(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores"
 echo
 echo "### detect() on a 12-megapixel photograph"
 echo
-for b in BM_Detect BM_Preprocess; do  # apart: CSV wants the same counters in every row
-  MLSD_MODELS_DIR=$models "$build/tools/bench_mlsd" --benchmark_filter="$b/" --benchmark_repetitions="$reps" \
-    --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true --benchmark_format=csv 2>/dev/null |
-    grep '_median"' >>"$tmp/bench.csv"
+# mlsd_speed --what photo times building.jpg and its 4000x3000 copy alternately, each a median.
+for t in 1 2; do
+  MLSD_MODELS_DIR=$models "$build/tools/mlsd_speed" --what photo --threads $t --runs "$reps" | sed "s/^/$t /" >>"$tmp/photo.txt"
 done
-"$py" - "$tmp/bench.csv" <<'EOF'
-import csv, re, sys
-ms = {}
-for row in csv.reader(open(sys.argv[1])):
-    args = dict(re.findall(r"(\w+):(\d+)", row[0]))
-    kind = row[0].split("/")[0]
-    unit = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[row[4]]
-    ms[(kind, args.get("model"), args.get("threads"), args.get("photo"), args.get("official", "0"))] = float(row[2]) * unit
-names = {"0": "320x320_tiny", "1": "320x320_large", "2": "512x512_tiny", "3": "512x512_large"}
-sizes = {"0": "320x320", "2": "512x512"}
-def table(header, kind, models, row_of, key_a, key_b):  # one row per model and thread count: a, b, b / a
+"$py" - "$tmp/photo.txt" <<'EOF'
+import sys
+rows = [l.split() for l in open(sys.argv[1])]
+def table(header, kind):  # one row per model (or input size) and thread count: a, b, b / a
     print(header)
     print("|---|---|---|---|---|")
-    for m in models:
-        for t in "12":
-            a, b = ms.get((kind, m, t) + key_a), ms.get((kind, m, t) + key_b)
-            if a and b:
-                print(f"| {row_of[m]} | {t} | {a:.2f} | {b:.2f} | {b / a:.3f} |")
-table("| model | threads | detect() building.jpg (ms) | detect() 4000x3000 (ms) | ratio |",
-      "BM_Detect", "0123", names, ("0", "0"), ("1", "0"))
+    for r in sorted((r for r in rows if r[1] == kind), key=lambda r: (r[2], r[0])):
+        a, b = float(r[3]), float(r[4])
+        print(f"| {r[2]} | {r[0]} | {a:.2f} | {b:.2f} | {b / a:.3f} |")
+table("| model | threads | detect() building.jpg (ms) | detect() 4000x3000 (ms) | ratio |", "photo_detect")
 print()
-table("| input | threads | pre-processing 4000x3000, official order (ms) | ours (ms) | ratio |",
-      "BM_Preprocess", "02", sizes, ("1", "1"), ("1", "0"))
+table("| input | threads | pre-processing 4000x3000, official order (ms) | ours (ms) | ratio |", "photo_preprocess")
 EOF
 
 # The photographs and their ground truth.

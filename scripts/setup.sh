@@ -21,7 +21,7 @@ jobs=${JOBS:-$(nproc)}
 # Python package (python/), and Slurm with munge for
 # the job-array test (scripts/slurm_local.sh starts its own daemons; none is configured here).
 pkgs=(build-essential cmake pkg-config libopencv-dev libopencv-contrib-dev libonnx-dev libprotobuf-dev
-      protobuf-compiler libgtest-dev libbenchmark-dev opencv-doc doxygen
+      protobuf-compiler libgtest-dev opencv-doc doxygen
       python3-torch python3-onnx python3-opencv python3-numpy python3-pytest
       pybind11-dev python3-pybind11 python3-venv python3-pip python3-setuptools python3-wheel
       slurmctld slurmd slurm-client munge)

@@ -1,18 +1,26 @@
-// mlsd_speed: the C++ half of scripts/speed_compare.sh. For each released model it times, on one
-// image and at the thread count asked, detect() and its parts, counts the network's FLOPs, lists
-// the costliest layers (cv::dnn::Net::getPerfProfile), and writes the official NHWC input blob
-// for ONNX Runtime; it also times classical LSD and FLD and measures the machine's FMA peak.
-//   mlsd_speed --threads T --runs N --image IMG --dump-dir DIR [--profile K] [--per-layer 1]
-//              [--precision fp32|int16] [--extras 0]
-// --precision: Params::precision of detect() and of the timed network; --extras 0 leaves out the
-// aspect-ratio, LSD and FLD records.
-// --per-layer 1 adds a record per fast convolution layer: its shape, its time and the stock
-// net's time for the same work (scripts/speed_compare.sh --versions).
-// Output: whitespace-separated records, one per line (see scripts/speed_compare.sh).
+// mlsd_speed: the standalone build's timing tool (the contrib build has the OpenCV perf tests,
+// modules/mlsd/perf, besides). Every time is a median over --runs after 3 warm-ups, and what is
+// compared is timed alternately in one loop, so that a noisy machine moves both alike.
+//   mlsd_speed [--what compare] --threads T --runs N --image IMG --dump-dir DIR [--profile K]
+//              [--per-layer 1] [--precision fp32|int16] [--extras 0]
+//     The C++ half of scripts/speed_compare.sh. For each released model: detect() and its parts,
+//     the network as detect() runs it against cv::dnn's own layers, its FLOPs, the costliest
+//     layers (cv::dnn::Net::getPerfProfile), and the official NHWC input blob written for ONNX
+//     Runtime; then LSD and FLD, and the machine's FMA peak. --precision: Params::precision of
+//     detect() and of the timed network; --extras 0 leaves out the aspect-ratio, LSD and FLD
+//     records; --per-layer 1 adds a record per fast convolution layer: its shape, its time and
+//     the stock net's time for the same work (scripts/speed_compare.sh --versions).
+//   mlsd_speed --what photo --threads T --runs N [--image IMG]
+//     detect() on the image against a 4000x3000 copy of it per model, and the pre-processing of
+//     that copy in the official order against makeInputBlob per input size (scripts/photo_table.sh).
+//   mlsd_speed --what decode --threads T --runs N [--image IMG]
+//     The decode stages per model, Params::official() against the default (validated, merged).
+// Output: whitespace-separated records, one per line (the scripts above read them).
 
 #include "opencv2/mlsd.hpp"
-#include "../modules/mlsd/src/mlsd_stages.hpp"
-#include "../modules/mlsd/src/layers/fast_convolution.hpp"
+#include "app_utils.hpp"
+#include "mlsd_stages.hpp"
+#include "layers/fast_convolution.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #ifdef MLSD_WITH_XIMGPROC
@@ -51,6 +59,79 @@ double medianMs(int runs, const std::function<void()>& f)
     }
     std::sort(ms.begin(), ms.end());
     return ms[ms.size() / 2];
+}
+
+// Medians of @p f and @p g timed alternately, each after 3 warm-ups.
+std::pair<double, double> alternatedMs(int runs, const std::function<void()>& f, const std::function<void()>& g)
+{
+    for (int i = 0; i < 3; i++) { f(); g(); }
+    std::vector<double> a, b;
+    for (int i = 0; i < runs; i++)
+    {
+        const auto t0 = std::chrono::steady_clock::now();
+        f();
+        const auto t1 = std::chrono::steady_clock::now();
+        g();
+        const auto t2 = std::chrono::steady_clock::now();
+        a.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        b.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+    }
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    return std::make_pair(a[a.size() / 2], b[b.size() / 2]);
+}
+
+const char* const kModelKeys[] = {"320x320_tiny", "320x320_large", "512x512_tiny", "512x512_large"};
+
+// --what photo: "photo_detect KEY building_ms photo_ms" per model, then
+// "photo_preprocess S official_order_ms ours_ms" for S = 320 and 512 (4-channel input).
+void photoRecords(const std::string& models, const cv::Mat& img, int runs)
+{
+    // A 12-megapixel photograph's size, as phones and document scanners produce.
+    cv::Mat photo;
+    cv::resize(img, photo, cv::Size(4000, 3000), 0, 0, cv::INTER_CUBIC);
+    for (const char* key : kModelKeys)
+    {
+        cv::Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(models + "/mlsd_" + key + ".onnx");
+        std::vector<cv::Vec4f> lines;
+        const std::pair<double, double> ms = alternatedMs(runs, [&] { lsd->detect(img, lines); }, [&] { lsd->detect(photo, lines); });
+        std::printf("photo_detect %s %.3f %.3f\n", key, ms.first, ms.second);
+    }
+    for (int S : {320, 512})
+    {
+        cv::Mat blob;
+        const std::pair<double, double> ms =
+            alternatedMs(runs, [&] { cv::mlsd::detail::makeInputBlobOfficialOrder(photo, cv::Size(S, S), 4, blob); },
+                         [&] { cv::mlsd::detail::makeInputBlob(photo, cv::Size(S, S), 4, blob); });
+        std::printf("photo_preprocess %d %.3f %.3f\n", S, ms.first, ms.second);
+    }
+}
+
+// --what decode: "decode_stages KEY official_ms default_ms official_segments default_segments" per
+// model: the stages as detect() runs them on the network's maps (the default also reads the
+// network's input image).
+void decodeRecords(const std::string& models, const cv::Mat& img, int runs)
+{
+    typedef cv::mlsd::LineSegmentDetector::Params Params;
+    for (const char* key : kModelKeys)
+    {
+        cv::mlsd::detail::ModelInfo info;
+        cv::dnn::Net net = cv::mlsd::detail::loadModel(models + "/mlsd_" + key + ".onnx", info,
+                                                       cv::mlsd::detail::fastConvolutionKernelFor(Params()));
+        cv::Mat blob;
+        cv::mlsd::detail::makeInputBlob(img, info.inputSize, info.inputChannels, blob);
+        net.setInput(blob);
+        const cv::Mat maps = net.forward(info.outputName).clone();
+        const Params official = Params::official(), standard;
+        std::vector<cv::mlsd::detail::Segment> a, b;
+        const std::pair<double, double> ms = alternatedMs(
+            runs, [&] { cv::mlsd::detail::decodeStages(maps, nullptr, info.inputSize, img.size(), official, a); },
+            [&] {
+                const cv::Mat gray = cv::mlsd::detail::validationImage(blob);
+                cv::mlsd::detail::decodeStages(maps, &gray, info.inputSize, img.size(), standard, b);
+            });
+        std::printf("decode_stages %s %.3f %.3f %zu %zu\n", key, ms.first, ms.second, a.size(), b.size());
+    }
 }
 
 // Peak of fused multiply-adds: independent FMA chains per thread, as wide as the CPU allows.
@@ -93,7 +174,7 @@ double fmaPeakGflops(int threads)
     std::vector<std::thread> pool;
     for (int t = 0; t < threads; t++)
         pool.emplace_back([&, t] { flopsPerIter[t] = kernel(&sinks[t]); });
-    for (auto& th : pool) th.join();
+    for (std::thread& worker : pool) worker.join();
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     double flops = 0;
     for (double f : flopsPerIter) flops += f * double(iters);
@@ -184,36 +265,50 @@ void printLayerComparison(const char* key, cv::dnn::Net& net, cv::dnn::Net& stoc
 
 int main(int argc, char** argv)
 {
-    int threads = 2, runs = 15, profile = 5;
-    bool perLayer = false, extras = true;
-    int precision = cv::mlsd::LineSegmentDetector::PRECISION_FP32;
-    std::string imagePath = "/usr/share/doc/opencv-doc/examples/data/building.jpg", dumpDir;
-    for (int i = 1; i + 1 < argc; i += 2)
-    {
-        const std::string a = argv[i], v = argv[i + 1];
-        if (a == "--threads") threads = std::atoi(v.c_str());
-        else if (a == "--runs") runs = std::atoi(v.c_str());
-        else if (a == "--image") imagePath = v;
-        else if (a == "--dump-dir") dumpDir = v;
-        else if (a == "--profile") profile = std::atoi(v.c_str());
-        else if (a == "--per-layer") perLayer = v == "1";
-        else if (a == "--precision" && (v == "fp32" || v == "int16"))
-            precision = v == "int16" ? cv::mlsd::LineSegmentDetector::PRECISION_INT16 : cv::mlsd::LineSegmentDetector::PRECISION_FP32;
-        else if (a == "--extras") extras = v == "1";
-        else { std::fprintf(stderr, "mlsd_speed: unknown argument %s\n", a.c_str()); return 2; }
-    }
-    if (threads < 1 || runs < 1) { std::fprintf(stderr, "mlsd_speed: --threads and --runs must be >= 1\n"); return 2; }
+    app::toolName() = "mlsd_speed";
+    const app::CommandLine cl(argc, argv,
+        "{help h    | false   | print this help }"
+        "{what      | compare | compare (scripts/speed_compare.sh), photo (scripts/photo_table.sh) or decode }"
+        "{threads   | 2       | cv::setNumThreads }"
+        "{runs      | 15      | timed runs per median }"
+        "{image     | /usr/share/doc/opencv-doc/examples/data/building.jpg | the image }"
+        "{dump-dir  |         | compare: write the official NHWC input blobs here, for ONNX Runtime }"
+        "{profile   | 5       | compare: how many of the costliest layers to list per model }"
+        "{per-layer | 0       | compare: 1 adds a record per fast convolution layer }"
+        "{precision | fp32    | compare: fp32 or int16 (Params::precision) }"
+        "{extras    | 1       | compare: 0 leaves out the aspect-ratio, LSD and FLD records }",
+        "mlsd_speed: timings of detect() and its parts, as records for the scripts that make doc/performance.md's tables.");
+    const std::string what = cl.text("what"), imagePath = cl.text("image"), dumpDir = cl.text("dump-dir");
+    const int threads = int(cl.number("threads")), runs = int(cl.number("runs")), profile = int(cl.number("profile"));
+    const bool perLayer = cl.number("per-layer") == 1, extras = cl.number("extras") == 1;
+    if (cl.text("precision") != "fp32" && cl.text("precision") != "int16")
+        app::die("--precision must be fp32 or int16", 2);
+    if (what != "compare" && what != "photo" && what != "decode")
+        app::die("--what must be compare, photo or decode", 2);
+    const int precision = cl.text("precision") == "int16" ? cv::mlsd::LineSegmentDetector::PRECISION_INT16
+                                                          : cv::mlsd::LineSegmentDetector::PRECISION_FP32;
+    if (threads < 1 || runs < 1)
+        app::die("--threads and --runs must be >= 1", 2);
     cv::setNumThreads(threads);
-    const cv::Mat img = cv::imread(imagePath, cv::IMREAD_COLOR);
-    if (img.empty()) { std::fprintf(stderr, "mlsd_speed: cannot read %s\n", imagePath.c_str()); return 1; }
-    cv::Mat g;
-    cv::cvtColor(img, g, cv::COLOR_BGR2GRAY);
+    const cv::Mat img = app::readImageOrDie(imagePath);
+    cv::Mat gray;
+    cv::cvtColor(img, gray, cv::COLOR_BGR2GRAY);
     const char* dir = std::getenv("MLSD_MODELS_DIR");
     const std::string models = dir && *dir ? dir : MLSD_MODELS_DEFAULT;
 
     try
     {
         std::printf("opencv %s\n", CV_VERSION);
+        if (what == "photo")
+        {
+            photoRecords(models, img, runs);
+            return 0;
+        }
+        if (what == "decode")
+        {
+            decodeRecords(models, img, runs);
+            return 0;
+        }
         std::printf("peak_gflops %d %.1f\n", threads, fmaPeakGflops(threads));
         cv::mlsd::LineSegmentDetector::Params params;
         params.precision = precision;
@@ -221,7 +316,7 @@ int main(int argc, char** argv)
         cv::mlsd::detail::checkPrecision(params, kernel);
         std::printf("kernel %s\n", kernel.empty() ? "none" : kernel.c_str());
         std::printf("precision %s\n", precision == cv::mlsd::LineSegmentDetector::PRECISION_INT16 ? "int16" : "fp32");
-        for (const char* key : {"320x320_tiny", "320x320_large", "512x512_tiny", "512x512_large"})
+        for (const char* key : kModelKeys)
         {
             const std::string path = models + "/mlsd_" + key + ".onnx";
             cv::Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(path, params);
@@ -284,7 +379,7 @@ int main(int argc, char** argv)
         }
         // Aspect-ratio input (Params::keepAspectRatio) against the square official input: time, and
         // the share of square-input segments found again within 4 px at both ends.
-        for (const char* key : {"320x320_tiny", "320x320_large", "512x512_tiny", "512x512_large"})
+        for (const char* key : kModelKeys)
         {
             if (!extras)
                 break;
@@ -309,18 +404,17 @@ int main(int argc, char** argv)
         }
         if (!extras)
             return 0;
-        cv::Ptr<cv::LineSegmentDetector> classical = cv::createLineSegmentDetector();
+        cv::Ptr<cv::LineSegmentDetector> lsd = cv::createLineSegmentDetector();
         std::vector<cv::Vec4f> l;
-        std::printf("lsd %.3f\n", medianMs(runs, [&] { classical->detect(g, l); }));
+        std::printf("lsd %.3f\n", medianMs(runs, [&] { lsd->detect(gray, l); }));
 #ifdef MLSD_WITH_XIMGPROC
         cv::Ptr<cv::ximgproc::FastLineDetector> fld = cv::ximgproc::createFastLineDetector();
-        std::printf("fld %.3f\n", medianMs(runs, [&] { fld->detect(g, l); }));
+        std::printf("fld %.3f\n", medianMs(runs, [&] { fld->detect(gray, l); }));
 #endif
     }
     catch (const cv::Exception& e)
     {
-        std::fprintf(stderr, "mlsd_speed: %s\n", e.err.c_str());
-        return 1;
+        app::die(e.err);
     }
     return 0;
 }
