@@ -1,5 +1,5 @@
 # The command-line tools users run: mlsd_detect (one image, or a folder tree with shards and
-# resume), mlsd_eval (sAP on an L-CNN-style dataset), mlsd_scan (document scanning on the box
+# resume), mlsd_eval (sAP on an L-CNN-style dataset), mlsd_scan (document scanning on the squares
 # mode), compare_lsd (M-LSD beside LSD and FLD over images, with a summary table). They link the
 # module through its public headers and share apps/common (one-line failures, the command line,
 # JSON). No highgui: they write files, never open windows.

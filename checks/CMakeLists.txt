@@ -26,7 +26,7 @@ set(image_check $<TARGET_FILE:sample_check>)
 
 if(TARGET mlsd_detect)
   mlsd_add_check(Mlsd_Cli.detect_building samples cli_smoke $<TARGET_FILE:mlsd_detect> ${models} ${data})
-  # The use cases: box mode, ControlNet line maps, folders (resume, shards, reduced decode).
+  # The use cases: squares mode, ControlNet line maps, folders (resume, shards, reduced decode).
   foreach(part squares linemap folder)
     mlsd_add_check(Mlsd_UseCases.${part} samples use_cases_smoke ${part} $<TARGET_FILE:mlsd_detect> ${image_check} ${models} ${data})
   endforeach()

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Smoke tests of the use cases (box mode, document scanning, ControlNet line maps, folders) on
+# Smoke tests of the use cases (squares mode, document scanning, ControlNet line maps, folders) on
 # the shared images; each part names what failed.
 #   use_cases_smoke.sh squares|scan|linemap|folder TOOL SAMPLE_CHECK MODELS_DIR DATA_DIR
 set -u
@@ -14,7 +14,7 @@ check_refused() {  # args: description, tool name, then the command
   [ "$(wc -l <"$out/err")" -eq 1 ] || fail "$what: message is not one line: $(cat "$out/err")"
   grep -q "^$tool: " "$out/err" || fail "$what: unexpected message $(cat "$out/err")"
 }
-# A uniform grey 96 x 64 image (binary PGM): no line, no box.
+# A uniform grey 96 x 64 image (binary PGM): no line, no square.
 blank() { { printf 'P5 96 64 255\n'; head -c $((96 * 64)) /dev/zero | tr '\0' '\200'; } >"$1"; }
 
 case $what in
@@ -42,10 +42,10 @@ scan)
   "$cli" --model "$large" --input "$data/images/sudoku.png" --output "$out/fixed.png" --size 300x200 >/dev/null || fail "--size"
   "$check" image "$out/fixed.png" 300 200 || fail "--size 300x200 not honoured"
   blank "$out/blank.pgm"
-  check_refused "no quadrilateral" mlsd_scan "$cli" --model "$large" --input "$out/blank.pgm" --output "$out/none.png"
-  grep -q "no quadrilateral found" "$out/err" || fail "no-square message: $(cat "$out/err")"
+  check_refused "no square" mlsd_scan "$cli" --model "$large" --input "$out/blank.pgm" --output "$out/none.png"
+  grep -q "no square found" "$out/err" || fail "no-square message: $(cat "$out/err")"
   [ ! -e "$out/none.png" ] || fail "an output was written although no square was found"
-  # Sheet music: the box mode's best "square" is a thin strip with a negative score, no document.
+  # Sheet music: the squares mode's best "square" is a thin strip with a negative score, no document.
   notes=/usr/share/doc/opencv-doc/examples/data/notes.png
   if [ -r "$notes" ]; then
     check_refused "no document" mlsd_scan "$cli" --model "$large" --input "$notes" --output "$out/notes.png"

@@ -29,7 +29,7 @@ run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --length-
 run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --length-map 40 --output "$out/home_length_40.jpg"
 run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$h" --topk 20 --output "$out/home_topk_20.jpg"
 
-# Tutorial: the use cases (box mode, document scanning, ControlNet line maps, folders).
+# Tutorial: the use cases (squares mode, document scanning, ControlNet line maps, folders).
 run "$b/mlsd_detect" --model "$m/mlsd_512x512_large.onnx" --input "$img/board.jpg" --squares --top-squares 3 \
     --output "$out/board_squares.jpg"
 run "$b/mlsd_scan" --model "$m/mlsd_512x512_large.onnx" --input "$img/sudoku.png" --output "$out/sudoku_scan.jpg" \

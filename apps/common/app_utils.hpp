@@ -121,8 +121,8 @@ public:
     //! Whether @p key (any of its names) is on the command line.
     bool has(const std::string& key) const
     {
-        for (const std::string& g : given_)
-            if (sameKey(g, key))
+        for (const std::string& name : given_)
+            if (sameKey(name, key))
                 return true;
         return false;
     }
@@ -219,7 +219,7 @@ inline std::string squaresJson(const std::vector<std::vector<cv::Point>>& square
     return r + "], " + s + "]";
 }
 
-//! Draws the first @p count quadrilaterals: the best in green, 3 px, the others in yellow, 1 px.
+//! Draws the first @p count squares: the best in green, 3 px, the others in yellow, 1 px.
 inline void drawSquares(cv::Mat& canvas, const std::vector<std::vector<cv::Point>>& squares, size_t count)
 {
     for (size_t k = std::min(count, squares.size()); k-- > 0;)

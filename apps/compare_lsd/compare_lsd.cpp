@@ -170,10 +170,10 @@ int main(int argc, char** argv)
         if (methods.empty())
             die("--models names no model");
         cv::Ptr<cv::LineSegmentDetector> lsd = cv::createLineSegmentDetector();
-        methods.push_back(Method("LSD", [lsd](const cv::Mat&, const cv::Mat& g, std::vector<cv::Vec4f>& l) { lsd->detect(g, l); }));
+        methods.push_back(Method("LSD", [lsd](const cv::Mat&, const cv::Mat& gray, std::vector<cv::Vec4f>& l) { lsd->detect(gray, l); }));
 #ifdef MLSD_WITH_XIMGPROC
         cv::Ptr<cv::ximgproc::FastLineDetector> fld = cv::ximgproc::createFastLineDetector();
-        methods.push_back(Method("FLD", [fld](const cv::Mat&, const cv::Mat& g, std::vector<cv::Vec4f>& l) { fld->detect(g, l); }));
+        methods.push_back(Method("FLD", [fld](const cv::Mat&, const cv::Mat& gray, std::vector<cv::Vec4f>& l) { fld->detect(gray, l); }));
 #endif
 
         for (size_t i = 0; i < images.size(); i++)

@@ -248,10 +248,10 @@ int runFolder(const FolderJob& job)
         }
         images.push_back(rel);
     }
-    std::vector<std::string> mine;
+    std::vector<std::string> shard;  // this shard's images
     for (size_t k = 0; k < images.size(); k++)
         if (int(k % size_t(job.shardCount)) == job.shardIndex)
-            mine.push_back(images[k]);
+            shard.push_back(images[k]);
 
     std::set<std::string> done;
     FILE* jsonl = nullptr;
@@ -273,7 +273,7 @@ int runFolder(const FolderJob& job)
     // Resuming: what is complete is skipped (outputs exist only complete, see the top of the file).
     std::vector<std::string> todo;
     size_t skipped = 0;
-    for (const std::string& rel : mine)
+    for (const std::string& rel : shard)
     {
         bool complete = !jsonl || done.count(rel);
         for (const std::string& o : outputsOf(rel))
@@ -288,7 +288,7 @@ int runFolder(const FolderJob& job)
             todo.push_back(rel);
     }
     std::fprintf(stderr, "%s: %zu images below %s (shard %d/%d: %zu), %zu already done, %zu to do, %d jobs%s\n",
-                 toolName().c_str(), images.size(), job.inputDir.c_str(), job.shardIndex, job.shardCount, mine.size(),
+                 toolName().c_str(), images.size(), job.inputDir.c_str(), job.shardIndex, job.shardCount, shard.size(),
                  skipped, todo.size(), job.jobs, ignored ? (", " + std::to_string(ignored) + " other files ignored").c_str() : "");
 
     std::atomic<size_t> next(0);

@@ -19,7 +19,7 @@ struct FolderJob
     int shardIndex = 0, shardCount = 1;  //!< take every shardCount-th image, starting at shardIndex
     bool draw = true;                //!< write <rel>.segments.png (segments drawn on the image)
     bool lineMap = false;            //!< write <rel>.linemap.png (cv::mlsd::drawLineMap)
-    bool squares = false;            //!< also the box mode: its best square drawn, all in the JSON line
+    bool squares = false;            //!< also the squares mode: its best square drawn, all in the JSON line
     bool controlNetSize = false;     //!< each image's input size from cv::mlsd::controlNetInputSize
     bool reducedDecode = false;      //!< JPEGs at least 2x/4x/8x the network input decoded at 1/2, 1/4, 1/8
     cv::mlsd::LineSegmentDetector::Params params;

@@ -1,4 +1,4 @@
-// mlsd_detect: detect line segments (and boxes) in one image, or in a folder tree of images,
+// mlsd_detect: detect line segments (and squares) in one image, or in a folder tree of images,
 // with an M-LSD model.
 //
 //   mlsd_detect --model M.onnx [--input IMG] [--output out.png] [--json out.json] [--line-map map.png]
@@ -46,7 +46,7 @@ std::string keys()
         "{output       |       | write the image with the segments (and the best square) drawn; folder mode: the output folder }"
         "{json         |       | write a JSON object: image, width, height, model, lines as [[x1, y1, x2, y2, score], ...] (with --squares also squares and square_scores, best first) }"
         "{line-map     |       | write the ControlNet-style line map (white 1-px segments on black, the image's size) to this file; folder mode: no value, a <rel>.linemap.png per image }"
-        "{squares      | false | the official box mode (pred_squares): draw the best square, list all in the JSON }"
+        "{squares      | false | the official squares mode (pred_squares): draw the best square, list all in the JSON }"
         "{top-squares  | 0     | draw the N best squares (implies --squares) }"
         "{preset       |       | official: the official pipeline's output exactly (Params::official()); controlnet: ControlNet's annotator settings (score 0.1, length 0.1, top-K 200, 512x512 input), with --aspect its sizing (short side 512, sides multiples of 64). Default: the drop-in decode (the official segments validated against the image, one per line, clipped) }"
         "{score        |       | keep centres whose score is > S (default 0.10) }"
@@ -67,7 +67,7 @@ std::string keys()
 }
 
 const char* kAbout =
-    "mlsd_detect: line segments (and boxes) in one image, or in every .jpg/.jpeg/.png/.webp/.bmp below a folder\n"
+    "mlsd_detect: line segments (and squares) in one image, or in every .jpg/.jpeg/.png/.webp/.bmp below a folder\n"
     "(folder mode: per image <rel>.segments.png and/or <rel>.linemap.png below --output; a rerun with the same\n"
     "flags resumes, nothing is written twice). Flags take --key value or --key=value.";
 

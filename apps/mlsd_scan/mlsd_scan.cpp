@@ -1,11 +1,11 @@
-// mlsd_scan: a document / screen scanner on M-LSD's box mode. Finds the best quadrilateral
+// mlsd_scan: a document / screen scanner on M-LSD's squares mode. Finds the best square
 // (cv::mlsd::LineSegmentDetector::detectSquares, the official pred_squares), and rectifies it with
 // a perspective warp.
 //
 //   mlsd_scan --model M.onnx --input IMG --output OUT.png [--size WxH] [--corners out.png] [--threads T]
 //             [--min-score S] [--min-area A] [--max-aspect R]
 //
-// The box mode always ranks some square first when there is any; the scan takes it as a document
+// The squares mode always ranks some square first when there is any; the scan takes it as a document
 // only when it clears three bars (score, share of the image, aspect ratio), and otherwise says
 // "no document" and writes nothing.
 //
@@ -29,18 +29,18 @@ using app::die;
 // The flags (cv::CommandLineParser keys; app::CommandLine also takes "--key value").
 const char* kKeys =
     "{help h     | false | print this help }"
-    "{model      |       | M-LSD ONNX model (the box mode was tuned on the 512 models: mlsd_512x512_large.onnx); required }"
+    "{model      |       | M-LSD ONNX model (the squares mode was tuned on the 512 models: mlsd_512x512_large.onnx); required }"
     "{input      |       | photo of a document, screen, board, ...; required }"
-    "{output     |       | the rectified quadrilateral; required }"
-    "{size       |       | output size WxH (default: from the quadrilateral's side lengths) }"
-    "{corners    |       | also write the photo with the quadrilateral drawn }"
+    "{output     |       | the best square, rectified; required }"
+    "{size       |       | output size WxH (default: from the square's side lengths) }"
+    "{corners    |       | also write the photo with the square drawn }"
     "{threads    | -1    | cv::setNumThreads(T) }"
-    "{min-score  | 0     | the best square is a document only when its score (the box mode's) is > S }"
+    "{min-score  | 0     | the best square is a document only when its score (the squares mode's) is > S }"
     "{min-area   | 0.05  | ... when it covers at least this share of the image's area }"
     "{max-aspect | 4     | ... when its longer side is at most R times its shorter side }";
 
 const char* kAbout =
-    "mlsd_scan: the best square of M-LSD's box mode rectified with a perspective warp, or 'no document'\n"
+    "mlsd_scan: the best square of M-LSD's squares mode rectified with a perspective warp, or 'no document'\n"
     "(exit 1, nothing written) when it does not clear the three bars. Flags take --key value or --key=value.";
 
 double dist(cv::Point2f a, cv::Point2f b)
@@ -49,7 +49,7 @@ double dist(cv::Point2f a, cv::Point2f b)
 }
 
 // Top-left, top-right, bottom-right, bottom-left by position (smallest x + y is top-left, ...);
-// the box mode's own order is this already for the quadrilaterals it builds, but a strongly
+// the squares mode's own order is this already for the squares it builds, but a strongly
 // rotated one may start elsewhere. Keeps @p q when the rule does not give four distinct corners.
 std::vector<cv::Point2f> orderCorners(const std::vector<cv::Point>& q)
 {
@@ -108,14 +108,14 @@ int main(int argc, char** argv)
         std::vector<float> scores;
         lsd->detectSquares(image, squares, scores);
         if (squares.empty())
-            die("no quadrilateral found in '" + input + "'");
+            die("no square found in '" + input + "'");
 
         const std::vector<cv::Point2f> q = orderCorners(squares[0]);
-        // The bars: a document is the box mode's confident choice, a real part of the photo, and
+        // The bars: a document is the squares mode's confident choice, a real part of the photo, and
         // shaped like a page, a screen or a board (a strip of sheet music or a thin bar is not).
         const double area = std::abs(cv::contourArea(q)) / (double(image.cols) * image.rows);
-        const cv::RotatedRect box = cv::minAreaRect(q);
-        const double aspect = std::max(box.size.width, box.size.height) / std::max(1.f, std::min(box.size.width, box.size.height));
+        const cv::RotatedRect rect = cv::minAreaRect(q);
+        const double aspect = std::max(rect.size.width, rect.size.height) / std::max(1.f, std::min(rect.size.width, rect.size.height));
         if (!(scores[0] > minScore) || area < minArea || aspect > maxAspect)
         {
             char buf[256];
@@ -143,7 +143,7 @@ int main(int argc, char** argv)
             if (!cv::imwrite(corners, canvas))
                 die("cannot write '" + corners + "'");
         }
-        std::printf("quadrilateral (%d, %d) (%d, %d) (%d, %d) (%d, %d), score %.4f (best of %zu) -> %s (%dx%d)\n",
+        std::printf("square (%d, %d) (%d, %d) (%d, %d) (%d, %d), score %.4f (best of %zu) -> %s (%dx%d)\n",
                     int(q[0].x), int(q[0].y), int(q[1].x), int(q[1].y), int(q[2].x), int(q[2].y), int(q[3].x),
                     int(q[3].y), scores[0], squares.size(), output.c_str(), size.width, size.height);
     }

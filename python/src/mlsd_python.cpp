@@ -175,7 +175,7 @@ py::array imageResult(const cv::Mat& m)
     return std::move(r);
 }
 
-// Quadrilaterals (N, 4, 2) int32, corners (K, 2) int32.
+// Squares (N, 4, 2) int32, corners (K, 2) int32.
 py::array_t<int32_t> squaresResult(const std::vector<std::vector<cv::Point>>& squares)
 {
     py::array_t<int32_t> r({py::ssize_t(squares.size()), py::ssize_t(4), py::ssize_t(2)});
@@ -309,7 +309,7 @@ values are refused with mlsd.error when the detector is created or setParams() i
         .def("__repr__", &paramsRepr);
 
     py::class_<SquareParams>(m, "SquareParams", R"doc(
-The box mode's thresholds and weights (cv::mlsd::SquareParams; defaults: the official pred_squares').)doc")
+The squares mode's thresholds and weights (cv::mlsd::SquareParams; defaults: the official pred_squares').)doc")
         .def(py::init<>())
         .def_readwrite("scoreThreshold", &SquareParams::scoreThreshold)
         .def_readwrite("topK", &SquareParams::topK)
@@ -373,7 +373,7 @@ As detect(), with each segment's centre score (N,) float32 in (0, 1).)doc")
             py::arg("image"), py::arg("params") = SquareParams(), R"doc(
 detectSquares(image, params=SquareParams()) -> squares, scores, lines, corners
 
-The official box mode. squares: (N, 4, 2) int32 corners (top-left, top-right, bottom-right,
+The official squares mode. squares: (N, 4, 2) int32 corners (top-left, top-right, bottom-right,
 bottom-left), best first; scores (N,) float32; lines (M, 1, 4) float32, the merged lines;
 corners (K, 2) int32, every corner candidate. Image pixels throughout.)doc")
         .def(
@@ -489,7 +489,7 @@ Validation runs only when image (the image the maps come from) is given.)doc");
         },
         py::arg("maps"), py::arg("inputSize"), py::arg("imageSize"), py::arg("params") = SquareParams(),
         "decodeSquares(maps, inputSize, imageSize, params=SquareParams()) -> squares, scores, lines, corners\n\n"
-        "The box mode on output maps; results as LineSegmentDetector.detectSquares().");
+        "The squares mode on output maps; results as LineSegmentDetector.detectSquares().");
 
     m.def(
         "drawLineMap",

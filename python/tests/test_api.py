@@ -90,7 +90,7 @@ def test_squares_shapes(building):
     sp = mlsd.SquareParams()
     sp.topK = 1
     assert len(lsd.detectSquares(building, sp)[0]) <= len(squares)
-    # The quadrilaterals feed cv2's drawing functions as they are.
+    # The squares feed cv2's drawing functions as they are.
     cv2.polylines(building.copy(), list(squares[:3]), True, (0, 0, 255))
 
 

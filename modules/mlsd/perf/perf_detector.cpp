@@ -1,7 +1,7 @@
 // This file is part of the mlsd module, an OpenCV contrib-style module.
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 
-// OpenCV perf tests (contrib build: bin/opencv_perf_mlsd): detect(), the box mode and the decode
+// OpenCV perf tests (contrib build: bin/opencv_perf_mlsd): detect(), the squares mode and the decode
 // alone, per released model, on the shared building.jpg. Times are reported, never checked.
 
 #include "perf_precomp.hpp"

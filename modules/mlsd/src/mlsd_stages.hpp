@@ -11,8 +11,8 @@
 //   layers/fast_convolution_layer.cpp  the custom cv::dnn layer for the dense convolutions
 //   preprocessing.cpp            image -> network input blob
 //   area_resize.cpp              its INTER_AREA resize for photographs, straight into the blob
-//   decode/                      network output maps -> segments and boxes (decode/decode_stages.hpp:
-//                                the official segments, validation, merging, the box mode)
+//   decode/                      network output maps -> segments and squares (decode/decode_stages.hpp:
+//                                the official segments, validation, merging, the squares mode)
 //   line_map.cpp                 segments -> ControlNet line maps (public: cv::mlsd::drawLineMap)
 //   line_segment_detector.cpp    the detector that ties them together
 

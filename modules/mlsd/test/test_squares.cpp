@@ -1,7 +1,7 @@
 // This file is part of the mlsd module, an OpenCV contrib-style module.
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 
-// The box mode against the official pred_squares on the shared images, for the two 512 models
+// The squares mode against the official pred_squares on the shared images, for the two 512 models
 // (reference/mlsd_official_squares.json, produced as its README says), and on hand-made maps.
 
 #include "test_precomp.hpp"

@@ -293,7 +293,7 @@ public:
     */
     CV_WRAP virtual void detectWithScores(InputArray image, OutputArray lines, OutputArray scores) = 0;
 
-    /** @brief The box mode: squares, the official pipeline's name for the quadrilaterals (documents,
+    /** @brief The squares mode: squares, the official pipeline's name for the quadrilaterals (documents,
     screens, boards) it builds from the segments, as its `pred_squares` (see cv::mlsd::SquareParams for what it computes).
 
     Runs the network as detect() does (this detector's input size and engine settings), then
@@ -305,7 +305,7 @@ public:
     @param scores `1xN CV_32F` score of each square (higher is better; may be negative).
     @param lines `1xM CV_32FC4`, the merged lines the corners were found on, image pixels.
     @param corners `1xK CV_32SC2`, every corner candidate, image pixels.
-    @param params the box mode's thresholds and weights (default: the official ones).
+    @param params the squares mode's thresholds and weights (default: the official ones).
     */
     CV_WRAP virtual void detectSquares(InputArray image, OutputArrayOfArrays squares, OutputArray scores = noArray(),
                                        OutputArray lines = noArray(), OutputArray corners = noArray(),

@@ -7,7 +7,7 @@
 //   validation.cpp         each segment's support in the image, a contrario as LSD: width, prec, NFA
 //   merging.cpp            near-duplicate segments of one line become one
 //   decode_segments.cpp    the stages in order, scaling to the image, clipping (public decodeSegments)
-//   squares.cpp            the box mode (public decodeSquares), from the official selection
+//   squares.cpp            the squares mode (public decodeSquares), from the official selection
 
 #ifndef OPENCV_MLSD_DECODE_STAGES_HPP
 #define OPENCV_MLSD_DECODE_STAGES_HPP

@@ -1,9 +1,9 @@
 // This file is part of the mlsd module, an OpenCV contrib-style module.
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 
-// The box mode: output maps -> quadrilaterals, after the official pred_squares (navervision/mlsd
+// The squares mode: output maps -> squares, after the official pred_squares (navervision/mlsd
 // utils.py). It is a heuristic over the line segments, not part of the paper; the aim is the
-// official best box, so its arithmetic is followed where it changes the result (see each step),
+// official best square, so its arithmetic is followed where it changes the result (see each step),
 // in double as NumPy computes it, on the output map's grid.
 
 #include "../precomp.hpp"
@@ -417,7 +417,7 @@ std::vector<double> scoreSquares(const std::vector<Square>& squares, const std::
         const double cx = (c[0]->x + c[1]->x + c[2]->x + c[3]->x) / 4.0, cy = (c[0]->y + c[1]->y + c[2]->y + c[3]->y) / 4.0;
         centreSq += (mapCentre.x - cx) * (mapCentre.x - cx) + (mapCentre.y - cy) * (mapCentre.y - cy);
     }
-    // Official quirk: one distance over all the image's quadrilaterals together, hence the
+    // Official quirk: one distance over all the image's squares together, hence the
     // same centre term for each of them.
     const double centre = std::sqrt(centreSq) / (std::sqrt(double(mapSize.width) * mapSize.height) / std::sqrt(2.0));
     double maxOverlap = -DBL_MAX;

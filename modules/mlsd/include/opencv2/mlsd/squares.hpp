@@ -12,9 +12,9 @@ namespace mlsd {
 //! @addtogroup mlsd
 //! @{
 
-/** @brief Settings of the box mode ("squares"), the official pipeline's `pred_squares`.
+/** @brief Settings of the squares mode ("squares"), the official pipeline's `pred_squares`.
 
-The box mode is a heuristic of the official M-LSD release (navervision/mlsd `utils.py`, the
+The squares mode is a heuristic of the official M-LSD release (navervision/mlsd `utils.py`, the
 "squares" of its demo), not part of the paper: its authors tuned the weights below on their own
 photos of documents and screens. It runs on the output map's grid (256 x 256 for the 512 models):
 1. centres as in the line mode, kept when their score is > #scoreThreshold and their segment is
@@ -26,11 +26,11 @@ photos of documents and screens. It runs on the output map's grid (256 x 256 for
    when the lines meet at 60..120 degrees and the intersection lies near their ends (#outsideRatio,
    #insideRatio), then classed by the directions of the two lines as a top-left (0), top-right (1),
    bottom-right (2) or bottom-left (3) corner;
-4. every chain 0-1-2-3 of corners that consecutive corners share a line with is a quadrilateral,
+4. every chain 0-1-2-3 of corners that consecutive corners share a line with is a square,
    scored `wOverlap * overlap + wDegree * degree + wArea * area - wCenter * centre + wLength * length`:
    how much of its sides the lines cover (normalised by the best), how equal its opposite angles and
    its opposite sides are, its area over the map's, and a centre term that is, as in the official
-   code, the same for every quadrilateral of an image (it shifts the scores, never the ranking).
+   code, the same for every square of an image (it shifts the scores, never the ranking).
 */
 struct CV_EXPORTS_W_SIMPLE SquareParams
 {
@@ -38,7 +38,7 @@ struct CV_EXPORTS_W_SIMPLE SquareParams
     CV_WRAP SquareParams();
 
     /** Centre score threshold (official `score`, 0.06): lower than the line mode's 0.10, since a
-        box needs every side. Range [0, 1]. */
+        square needs every side. Range [0, 1]. */
     CV_PROP_RW float scoreThreshold;
     /** How many centres, best first, are considered (the official graph's 200). Range [1, 100000]. */
     CV_PROP_RW int topK;
@@ -67,23 +67,23 @@ struct CV_EXPORTS_W_SIMPLE SquareParams
     void write(FileStorage& fs) const;
 };
 
-/** @brief The box mode on M-LSD output maps: the official `pred_squares` after its network.
+/** @brief The squares mode on M-LSD output maps: the official `pred_squares` after its network.
 
 LineSegmentDetector::detectSquares() is this after the network; use this one with maps from
 another runtime. The arithmetic follows the official function where it changes the result:
 intersections and the returned corners are truncated toward zero to integers, ties between equal
 Hough counts go to the lower cell, equal scores keep the official order (the later candidate
-first). For safety on hostile maps at most 100000 quadrilaterals are scored (the official code
+first). For safety on hostile maps at most 100000 squares are scored (the official code
 has no bound; the shared photos give at most ~24000).
 
 @param maps `1 x C x h x w` CV_32F blob, C >= 12, channel order as the official models.
 @param inputSize the network's input size S (width, height); map pixels are S / w input pixels.
 @param imageSize size of the image the results are reported for.
 @param params thresholds and weights.
-@param squares the quadrilaterals, best first, each 4 corners `CV_32SC2` in image pixels in the
+@param squares the squares, best first, each 4 corners `CV_32SC2` in image pixels in the
        official order top-left, top-right, bottom-right, bottom-left (e.g.
        `std::vector<std::vector<Point>>`, ready for cv::polylines).
-@param scores `1xN CV_32F`, each quadrilateral's score (higher is better; may be negative).
+@param scores `1xN CV_32F`, each square's score (higher is better; may be negative).
 @param lines `1xM CV_32FC4`, the merged lines the corners come from, in image pixels.
 @param corners `1xK CV_32SC2`, every corner candidate (steps 3 above), in image pixels.
 */
