@@ -145,10 +145,10 @@ public:
         detail::checkDetectorParams(p);
         // Kept: a change of backend, target or fast convolution kernel re-imports the graph.
         modelBytes = detail::readModelFile(model);
-        modelWhat = "model '" + model + "'";
+        modelName = "model '" + model + "'";
         applyParams(p);
         // drawSegments/compareSegments are imgproc's own, so that they behave identically.
-        classical = cv::createLineSegmentDetector();
+        imgprocDetector = cv::createLineSegmentDetector();
     }
 
     void detect(InputArray image, OutputArray lines, OutputArray width, OutputArray prec, OutputArray nfa) CV_OVERRIDE
@@ -180,12 +180,12 @@ public:
 
     void drawSegments(InputOutputArray image, InputArray lines) CV_OVERRIDE
     {
-        classical->drawSegments(image, lines);
+        imgprocDetector->drawSegments(image, lines);
     }
 
     int compareSegments(const Size& size, InputArray lines1, InputArray lines2, InputOutputArray image) CV_OVERRIDE
     {
-        return classical->compareSegments(size, lines1, lines2, image);
+        return imgprocDetector->compareSegments(size, lines1, lines2, image);
     }
 
     Params getParams() const CV_OVERRIDE
@@ -237,7 +237,7 @@ private:
         detail::checkPrecision(p, kernel);
         if (!configured || kernel != routed || p.precision != routedPrecision)
         {
-            net = detail::loadModelFromBuffer(modelBytes, modelWhat, info, kernel, p.precision);
+            net = detail::loadModelFromBuffer(modelBytes, modelName, info, kernel, p.precision);
             routed = kernel;
             routedPrecision = p.precision;
             configured = false;
@@ -282,9 +282,9 @@ private:
     std::string routed;  // the fast convolution kernel the net runs, "" for cv::dnn's layers
     int routedPrecision = PRECISION_FP32;
     std::vector<uchar> modelBytes;
-    std::string modelWhat;
+    std::string modelName;
     Mat blob;
-    Ptr<cv::LineSegmentDetector> classical;
+    Ptr<cv::LineSegmentDetector> imgprocDetector;
 };
 
 } // namespace

@@ -47,8 +47,8 @@ struct ModelInfo
 CV_EXPORTS dnn::Net loadModel(const std::string& path, ModelInfo& info, const std::string& fastConvolutionKernel = std::string(),
                               int precision = 0);
 
-//! Same, from bytes already in memory; @p what names them in error messages.
-CV_EXPORTS dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string& what, ModelInfo& info,
+//! Same, from bytes already in memory; @p modelName names them in error messages.
+CV_EXPORTS dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string& modelName, ModelInfo& info,
                                         const std::string& fastConvolutionKernel = std::string(), int precision = 0);
 
 //! The bytes of a model file, with the loader's checks (exists, not empty, plausible size).

@@ -40,30 +40,30 @@ std::vector<uchar> readModelFile(const std::string& path)
     return bytes;
 }
 
-dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string& what, ModelInfo& info,
+dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string& modelName, ModelInfo& info,
                              const std::string& fastConvolutionKernel, int precision)
 {
     CV_TRACE_FUNCTION();
     if (bytes.empty())
-        CV_Error(Error::StsBadArg, "mlsd: " + what + ": model data is empty");
+        CV_Error(Error::StsBadArg, "mlsd: " + modelName + ": model data is empty");
     if (bytes.size() > kMaxModelBytes)
-        CV_Error(Error::StsBadArg, "mlsd: " + what + ": model data is larger than any M-LSD model (limit 256 MiB)");
+        CV_Error(Error::StsBadArg, "mlsd: " + modelName + ": model data is larger than any M-LSD model (limit 256 MiB)");
 
     onnx::ModelProto model;
     // Protobuf accepts many byte strings as some message; what makes a file ONNX is that it
     // parses and carries a graph with an opset.
     if (!model.ParseFromArray(bytes.data(), int(bytes.size())) || !model.has_graph() ||
         model.opset_import_size() == 0)
-        CV_Error(Error::StsBadArg, "mlsd: " + what + " is not an ONNX model (it does not parse as onnx.ModelProto)");
+        CV_Error(Error::StsBadArg, "mlsd: " + modelName + " is not an ONNX model (it does not parse as onnx.ModelProto)");
 
-    info = normalizeGraph(model, what);
-    padIntoConvolution(*model.mutable_graph(), what);
+    info = normalizeGraph(model, modelName);
+    padIntoConvolution(*model.mutable_graph(), modelName);
     if (!fastConvolutionKernel.empty())
         routeFastConvolutions(model, fastConvolutionKernel, precision);
 
     std::string normalised;
     if (!model.SerializeToString(&normalised))
-        CV_Error(Error::StsError, "mlsd: " + what + ": serialising the normalised graph failed");
+        CV_Error(Error::StsError, "mlsd: " + modelName + ": serialising the normalised graph failed");
     model.Clear();
 
     dnn::Net net;
@@ -73,17 +73,17 @@ dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string&
     }
     catch (const cv::Exception& e)
     {
-        CV_Error(Error::StsBadArg, "mlsd: " + what + ": OpenCV's ONNX importer rejected the normalised graph: " + e.what());
+        CV_Error(Error::StsBadArg, "mlsd: " + modelName + ": OpenCV's ONNX importer rejected the normalised graph: " + e.what());
     }
     if (net.empty())
-        CV_Error(Error::StsBadArg, "mlsd: " + what + ": OpenCV's ONNX importer returned an empty network");
+        CV_Error(Error::StsBadArg, "mlsd: " + modelName + ": OpenCV's ONNX importer returned an empty network");
 
     // The output must be the 16 maps at half the input size; checked by cv::dnn's own shape
     // inference, which costs no forward pass.
     dnn::MatShape inShape = {1, info.inputChannels, info.inputSize.height, info.inputSize.width};
     std::vector<int> outIds = net.getUnconnectedOutLayers();
     if (outIds.size() != 1)
-        CV_Error(Error::StsBadArg, "mlsd: " + what + ": the network has " + std::to_string(outIds.size()) +
+        CV_Error(Error::StsBadArg, "mlsd: " + modelName + ": the network has " + std::to_string(outIds.size()) +
                                    " outputs after normalisation, expected 1");
     std::vector<dnn::MatShape> ins, outs;
     try
@@ -92,7 +92,7 @@ dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string&
     }
     catch (const cv::Exception& e)
     {
-        CV_Error(Error::StsBadArg, "mlsd: " + what + ": cv::dnn cannot infer the network's shapes: " + e.what());
+        CV_Error(Error::StsBadArg, "mlsd: " + modelName + ": cv::dnn cannot infer the network's shapes: " + e.what());
     }
     dnn::MatShape expected = {1, 16, info.inputSize.height / 2, info.inputSize.width / 2};
     if (outs.size() != 1 || outs[0] != expected)
@@ -100,7 +100,7 @@ dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string&
         std::string got = outs.empty() ? std::string("none") : std::string();
         for (size_t i = 0; !outs.empty() && i < outs[0].size(); i++)
             got += (i ? "x" : "") + std::to_string(outs[0][i]);
-        CV_Error(Error::StsBadArg, "mlsd: " + what + ": output shape is " + got + ", expected 1x16x" +
+        CV_Error(Error::StsBadArg, "mlsd: " + modelName + ": output shape is " + got + ", expected 1x16x" +
                                    std::to_string(expected[2]) + "x" + std::to_string(expected[3]) +
                                    " (not an M-LSD model?)");
     }

@@ -19,12 +19,12 @@ namespace detail {
 
 //! graph/importer_rewrites.cpp: rewrites @p model in place into a graph OpenCV 4.6's ONNX importer
 //! maps layer by layer, with NCHW input [1,C,H,W] and the single output [1,16,H/2,W/2]. Throws
-//! cv::Exception (StsBadArg, naming @p what) when the graph is not one it knows how to treat.
-CV_EXPORTS ModelInfo normalizeGraph(onnx::ModelProto& model, const std::string& what);
+//! cv::Exception (StsBadArg, naming @p modelName) when the graph is not one it knows how to treat.
+CV_EXPORTS ModelInfo normalizeGraph(onnx::ModelProto& model, const std::string& modelName);
 
 //! graph/speed_rewrites.cpp: TensorFlow-SAME padding (a Pad node, or pads 0,0,1,1, before a 3x3
 //! stride-2 Conv) -> the Conv's auto_pad = SAME_UPPER; returns how many Pad nodes went.
-CV_EXPORTS int padIntoConvolution(onnx::GraphProto& graph, const std::string& what);
+CV_EXPORTS int padIntoConvolution(onnx::GraphProto& graph, const std::string& modelName);
 
 //! graph/speed_rewrites.cpp: renames the dense stride-1 3x3 and 1x1 Conv nodes (with a following
 //! Relu / Clip(0, 6) and a residual Add) to the fast convolution layer's op type, registering the

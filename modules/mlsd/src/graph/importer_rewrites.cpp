@@ -65,14 +65,14 @@ const int kMaxNodes = 20000;
 class Normalizer
 {
 public:
-    Normalizer(onnx::ModelProto& m, const std::string& what) : model(m), g(*m.mutable_graph()), what(what) {}
+    Normalizer(onnx::ModelProto& m, const std::string& modelName) : model(m), graph(*m.mutable_graph()), modelName(modelName) {}
 
     ModelInfo run()
     {
-        if (!model.has_graph() || g.node_size() == 0)
-            fail(what, "the ONNX model has no graph nodes");
-        if (g.node_size() > kMaxNodes)
-            fail(what, "the graph has " + std::to_string(g.node_size()) + " nodes, far more than M-LSD's");
+        if (!model.has_graph() || graph.node_size() == 0)
+            fail(modelName, "the ONNX model has no graph nodes");
+        if (graph.node_size() > kMaxNodes)
+            fail(modelName, "the graph has " + std::to_string(graph.node_size()) + " nodes, far more than M-LSD's");
         checkArity();
         constantsToInitializers();
         checkInitializers();
@@ -89,7 +89,7 @@ public:
         padDropDefaultValue();
         resizeSizesToScales();
         prune();
-        g.clear_value_info();
+        graph.clear_value_info();
         checkOperators();
         checkChannels();
         countWeights();
@@ -98,8 +98,8 @@ public:
 
 private:
     onnx::ModelProto& model;
-    onnx::GraphProto& g;
-    std::string what;
+    onnx::GraphProto& graph;
+    std::string modelName;
     Initializers consts;
     std::string inputName;
     bool inputNHWC = false;
@@ -110,15 +110,15 @@ private:
     // (a Transpose without inputs on the way to an output, for one).
     void checkArity()
     {
-        for (const auto& n : g.node())
+        for (const auto& n : graph.node())
             if (n.output_size() < 1 || n.output(0).empty() || (n.op_type() != "Constant" && n.input_size() < 1))
-                fail(what, "node '" + n.name() + "' (" + n.op_type() + ") has no " +
+                fail(modelName, "node '" + n.name() + "' (" + n.op_type() + ") has no " +
                                (n.output_size() < 1 || n.output(0).empty() ? "output" : "input"));
     }
 
     void constantsToInitializers()
     {
-        auto* nodes = g.mutable_node();
+        auto* nodes = graph.mutable_node();
         for (int i = 0; i < nodes->size();)
         {
             const onnx::NodeProto& n = nodes->Get(i);
@@ -126,8 +126,8 @@ private:
             {
                 const onnx::AttributeProto* a = findAttr(n, "value");
                 if (!a || !a->has_t() || n.output_size() != 1)
-                    fail(what, "Constant node '" + n.name() + "' has no tensor value");
-                onnx::TensorProto* t = g.add_initializer();
+                    fail(modelName, "Constant node '" + n.name() + "' has no tensor value");
+                onnx::TensorProto* t = graph.add_initializer();
                 *t = a->t();
                 t->set_name(n.output(0));
                 nodes->DeleteSubrange(i, 1);
@@ -142,11 +142,11 @@ private:
     // allocate (or read) what is not there.
     void checkInitializers()
     {
-        for (const auto& t : g.initializer())
+        for (const auto& t : graph.initializer())
         {
             if (t.data_location() == onnx::TensorProto::EXTERNAL || t.external_data_size() > 0)
-                fail(what, "tensor '" + t.name() + "' keeps its data in an external file; not supported");
-            const int64_t n = elementCount(t, what);
+                fail(modelName, "tensor '" + t.name() + "' keeps its data in an external file; not supported");
+            const int64_t n = elementCount(t, modelName);
             size_t stored = 0, elem = 0;
             switch (t.data_type())
             {
@@ -154,11 +154,11 @@ private:
             case onnx::TensorProto::INT64: elem = 8; stored = t.has_raw_data() ? t.raw_data().size() : size_t(t.int64_data_size()) * 8; break;
             case onnx::TensorProto::INT32: elem = 4; stored = t.has_raw_data() ? t.raw_data().size() : size_t(t.int32_data_size()) * 4; break;
             default:
-                fail(what, "tensor '" + t.name() + "' has data type " + std::to_string(t.data_type()) +
+                fail(modelName, "tensor '" + t.name() + "' has data type " + std::to_string(t.data_type()) +
                            "; M-LSD graphs hold float32, int64 and int32 constants only");
             }
             if (stored != size_t(n) * elem)
-                fail(what, "tensor '" + t.name() + "' declares " + std::to_string(n) + " values but stores " +
+                fail(modelName, "tensor '" + t.name() + "' declares " + std::to_string(n) + " values but stores " +
                            std::to_string(stored / elem) + " (truncated or corrupt file?)");
         }
     }
@@ -170,21 +170,21 @@ private:
         static const std::set<std::string> allowed = {
             "Conv", "Relu", "Clip", "Add", "Sub", "Mul", "Div", "Concat", "Pad", "Resize", "Upsample",
             "BatchNormalization", "Sigmoid", "MaxPool", "AveragePool", "Identity", "Split"};
-        for (const auto& n : g.node())
+        for (const auto& n : graph.node())
         {
             if (!allowed.count(n.op_type()) || (!n.domain().empty() && n.domain() != "ai.onnx"))
-                fail(what, "node '" + n.name() + "' is a " + n.op_type() + ", which M-LSD graphs do not use (not an M-LSD model?)");
+                fail(modelName, "node '" + n.name() + "' is a " + n.op_type() + ", which M-LSD graphs do not use (not an M-LSD model?)");
             // An attribute given twice: OpenCV's importer takes the last, the rewrites here read
             // the first (findAttr), so the two would build different layers.
             std::set<std::string> names;
             for (const auto& a : n.attribute())
                 if (!names.insert(a.name()).second)
-                    fail(what, n.op_type() + " node '" + n.name() + "' gives its attribute '" + a.name() + "' twice");
+                    fail(modelName, n.op_type() + " node '" + n.name() + "' gives its attribute '" + a.name() + "' twice");
             // The importer passes any mode on, and cv::dnn's padding layer refuses an unknown one
             // only at the first forward pass.
             const onnx::AttributeProto* mode = n.op_type() == "Pad" ? findAttr(n, "mode") : nullptr;
             if (mode && mode->s() != "constant" && mode->s() != "reflect" && mode->s() != "edge")
-                fail(what, "Pad node '" + n.name() + "' has mode '" + mode->s() + "' (ONNX defines constant, reflect and edge)");
+                fail(modelName, "Pad node '" + n.name() + "' has mode '" + mode->s() + "' (ONNX defines constant, reflect and edge)");
         }
     }
 
@@ -196,7 +196,7 @@ private:
         std::unordered_map<std::string, int64_t> ch;
         ch[inputName] = info.inputChannels;
         auto known = [&ch](const std::string& t) { return ch.count(t) != 0; };
-        for (const auto& n : g.node())
+        for (const auto& n : graph.node())
         {
             const std::string& op = n.op_type();
             if (!known(n.input(0)))
@@ -209,7 +209,7 @@ private:
                 const onnx::AttributeProto* group = findAttr(n, "group");
                 const int64_t groups = group ? group->i() : 1;
                 if (wt.dims(1) * groups != in)
-                    fail(what, "Conv node '" + n.name() + "' reads " + std::to_string(in) + " channels, but its weight expects " +
+                    fail(modelName, "Conv node '" + n.name() + "' reads " + std::to_string(in) + " channels, but its weight expects " +
                                    std::to_string(wt.dims(1)) + " x " + std::to_string(groups) + " group(s)");
                 out = wt.dims(0);
             }
@@ -234,41 +234,41 @@ private:
     // Every Conv has a constant weight of a sane shape, and attributes that agree with it.
     void checkConvolutions()
     {
-        for (const auto& n : g.node())
+        for (const auto& n : graph.node())
         {
             if (n.op_type() != "Conv")
                 continue;
             if (n.input_size() < 2 || !isConst(n.input(1)) || consts[n.input(1)]->dims_size() != 4)
-                fail(what, "Conv node '" + n.name() + "' has no constant 4-D weight");
+                fail(modelName, "Conv node '" + n.name() + "' has no constant 4-D weight");
             const onnx::TensorProto& wt = *consts[n.input(1)];
             for (int64_t d : wt.dims())
                 if (d <= 0 || d > 4096)
-                    fail(what, "Conv node '" + n.name() + "' has a weight of an implausible shape");
+                    fail(modelName, "Conv node '" + n.name() + "' has a weight of an implausible shape");
             if (n.input_size() > 2 && !n.input(2).empty() &&
-                (!isConst(n.input(2)) || elementCount(*consts[n.input(2)], what) != wt.dims(0)))
-                fail(what, "Conv node '" + n.name() + "' has a bias that does not match its weight");
+                (!isConst(n.input(2)) || elementCount(*consts[n.input(2)], modelName) != wt.dims(0)))
+                fail(modelName, "Conv node '" + n.name() + "' has a bias that does not match its weight");
             for (const char* a : {"strides", "dilations"})
                 for (int64_t v : intsAttr(n, a, {1, 1}))
                     if (v <= 0 || v > 64)
-                        fail(what, std::string("Conv node '") + n.name() + "' has an implausible " + a);
+                        fail(modelName, std::string("Conv node '") + n.name() + "' has an implausible " + a);
             for (int64_t v : intsAttr(n, "pads", {0, 0, 0, 0}))
                 if (v < 0 || v > 64)
-                    fail(what, "Conv node '" + n.name() + "' has implausible pads");
+                    fail(modelName, "Conv node '" + n.name() + "' has implausible pads");
             // cv::dnn's shape inference takes these as given and only its convolution's finalize()
             // asserts on them, at the first forward pass.
             const std::vector<int64_t> kernel = intsAttr(n, "kernel_shape", {wt.dims(2), wt.dims(3)});
             if (kernel != std::vector<int64_t>{wt.dims(2), wt.dims(3)})
-                fail(what, "Conv node '" + n.name() + "' declares a kernel_shape that differs from its weight's");
+                fail(modelName, "Conv node '" + n.name() + "' declares a kernel_shape that differs from its weight's");
             if (intsAttr(n, "strides", {1, 1}).size() != 2 || intsAttr(n, "dilations", {1, 1}).size() != 2 ||
                 intsAttr(n, "pads", {0, 0, 0, 0}).size() != 4)
-                fail(what, "Conv node '" + n.name() + "' has strides, dilations or pads of the wrong length");
+                fail(modelName, "Conv node '" + n.name() + "' has strides, dilations or pads of the wrong length");
             const onnx::AttributeProto* group = findAttr(n, "group");
             if (group && (group->i() < 1 || wt.dims(0) % group->i() != 0))
-                fail(what, "Conv node '" + n.name() + "' has a group count that does not divide its outputs");
+                fail(modelName, "Conv node '" + n.name() + "' has a group count that does not divide its outputs");
         }
     }
 
-    void indexConstants() { consts = initializers(g); }
+    void indexConstants() { consts = initializers(graph); }
 
     bool isConst(const std::string& name) const { return consts.count(name) != 0; }
 
@@ -278,37 +278,37 @@ private:
     {
         std::unordered_set<std::string> known;
         for (const auto& kv : consts) known.insert(kv.first);
-        for (const auto& in : g.input()) known.insert(in.name());
+        for (const auto& in : graph.input()) known.insert(in.name());
         known.insert("");  // an omitted optional input
-        for (const auto& n : g.node())
+        for (const auto& n : graph.node())
         {
             for (const auto& in : n.input())
                 if (!known.count(in))
-                    fail(what, "node '" + n.name() + "' (" + n.op_type() + ") reads '" + in +
+                    fail(modelName, "node '" + n.name() + "' (" + n.op_type() + ") reads '" + in +
                                    "', which no earlier node produces (dangling input or a cycle)");
             for (const auto& out : n.output())
                 known.insert(out);
         }
-        for (const auto& out : g.output())
+        for (const auto& out : graph.output())
             if (!known.count(out.name()))
-                fail(what, "graph output '" + out.name() + "' is produced by no node");
+                fail(modelName, "graph output '" + out.name() + "' is produced by no node");
     }
 
     void findInput()
     {
         const onnx::ValueInfoProto* input = nullptr;
         int count = 0;
-        for (const auto& in : g.input())
+        for (const auto& in : graph.input())
             if (!isConst(in.name())) { input = &in; count++; }
         if (count != 1)
-            fail(what, "expected one image input, the graph has " + std::to_string(count) + " (not an M-LSD model?)");
+            fail(modelName, "expected one image input, the graph has " + std::to_string(count) + " (not an M-LSD model?)");
         inputName = input->name();
         std::vector<int64_t> d = tensorShape(*input);
         auto isCh = [](int64_t c) { return c == 3 || c == 4; };
         if (d.size() != 4)
-            fail(what, "input '" + inputName + "' is not a 4-D image tensor (not an M-LSD model?)");
+            fail(modelName, "input '" + inputName + "' is not a 4-D image tensor (not an M-LSD model?)");
         if (d[0] != 1 && d[0] != -1)
-            fail(what, "input '" + inputName + "' has batch size " + std::to_string(d[0]) + "; only 1 is supported");
+            fail(modelName, "input '" + inputName + "' has batch size " + std::to_string(d[0]) + "; only 1 is supported");
         if (isCh(d[1]) && d[2] > 0 && d[3] > 0)
         {
             info.inputChannels = int(d[1]);
@@ -321,14 +321,14 @@ private:
             info.inputSize = Size(int(d[2]), int(d[1]));
         }
         else
-            fail(what, "input '" + inputName + "' must be [1,S,S,4] (NHWC), [1,4,S,S] or [1,3,S,S] (NCHW) "
+            fail(modelName, "input '" + inputName + "' must be [1,S,S,4] (NHWC), [1,4,S,S] or [1,3,S,S] (NCHW) "
                        "with fixed sizes; the graph declares another shape (dynamic sizes are not supported)");
         if (info.inputSize.width % 32 || info.inputSize.height % 32 ||
             info.inputSize.width > 4096 || info.inputSize.height > 4096)
-            fail(what, "input size " + std::to_string(info.inputSize.width) + "x" + std::to_string(info.inputSize.height) +
+            fail(modelName, "input size " + std::to_string(info.inputSize.width) + "x" + std::to_string(info.inputSize.height) +
                        " is not a multiple of 32 up to 4096, as M-LSD's encoder needs");
         onnx::ValueInfoProto* mut = nullptr;
-        for (auto& in : *g.mutable_input())
+        for (auto& in : *graph.mutable_input())
             if (in.name() == inputName) mut = &in;
         setTensorShape(*mut, {1, info.inputChannels, info.inputSize.height, info.inputSize.width});
     }
@@ -339,7 +339,7 @@ private:
         std::string cur = inputName;
         for (int step = 0; step < 8; step++)
         {
-            std::vector<onnx::NodeProto*> c = consumers(g, cur);
+            std::vector<onnx::NodeProto*> c = consumers(graph, cur);
             if (c.size() != 1)
                 break;
             onnx::NodeProto* n = c[0];
@@ -349,18 +349,18 @@ private:
                 if (intsAttr(*n, "perm", {}) != std::vector<int64_t>{0, 3, 1, 2})
                     break;
                 std::string out = n->output(0), in = n->input(0);
-                for (int i = 0; i < g.node_size(); i++)
-                    if (&g.node(i) == n) { g.mutable_node()->DeleteSubrange(i, 1); break; }
-                renameInputs(g, out, in);
+                for (int i = 0; i < graph.node_size(); i++)
+                    if (&graph.node(i) == n) { graph.mutable_node()->DeleteSubrange(i, 1); break; }
+                renameInputs(graph, out, in);
                 return;
             }
             bool scalarOp = (op == "Mul" || op == "Sub" || op == "Add" || op == "Div") && n->input_size() == 2 &&
-                            n->input(0) == cur && isConst(n->input(1)) && elementCount(*consts[n->input(1)], what) == 1;
+                            n->input(0) == cur && isConst(n->input(1)) && elementCount(*consts[n->input(1)], modelName) == 1;
             if (!scalarOp)
                 break;
             cur = n->output(0);
         }
-        fail(what, "NHWC input '" + inputName + "' is not followed by scalar ops and a Transpose to NCHW, "
+        fail(modelName, "NHWC input '" + inputName + "' is not followed by scalar ops and a Transpose to NCHW, "
                    "as in the official export; this layout is not supported");
     }
 
@@ -369,34 +369,34 @@ private:
     void cutAtMapOutput()
     {
         std::map<std::string, const onnx::ValueInfoProto*> outs;
-        for (const auto& o : g.output()) outs[o.name()] = &o;
+        for (const auto& o : graph.output()) outs[o.name()] = &o;
         std::string mapTensor;
         if (outs.count("offsets") && outs.count("scores"))
         {
             info.officialLayout = true;
-            const onnx::NodeProto* n = producer(g, "offsets");
+            const onnx::NodeProto* n = producer(graph, "offsets");
             while (n && n->op_type() == "Transpose")
-                n = producer(g, n->input(0));
+                n = producer(graph, n->input(0));
             if (!n || n->op_type() != "Slice" || n->input_size() < 4 || !isConst(n->input(1)) || !isConst(n->input(3)))
-                fail(what, "output 'offsets' is not a channel slice of the map tensor as in the official export");
+                fail(modelName, "output 'offsets' is not a channel slice of the map tensor as in the official export");
             // Channels 8..11 (start dx, dy, end dx, dy) on NCHW axis 1.
-            std::vector<double> starts = tensorValues(*consts[n->input(1)], what);
-            std::vector<double> axes = tensorValues(*consts[n->input(3)], what);
+            std::vector<double> starts = tensorValues(*consts[n->input(1)], modelName);
+            std::vector<double> axes = tensorValues(*consts[n->input(3)], modelName);
             bool ok = false;
             for (size_t i = 0; i < axes.size() && i < starts.size(); i++)
                 if (axes[i] == 1 && starts[i] == 8) ok = true;
             if (!ok)
-                fail(what, "output 'offsets' does not read channels 8..11 of the map tensor");
+                fail(modelName, "output 'offsets' does not read channels 8..11 of the map tensor");
             mapTensor = n->input(0);
         }
-        else if (g.output_size() == 1)
-            mapTensor = g.output(0).name();
+        else if (graph.output_size() == 1)
+            mapTensor = graph.output(0).name();
         else
-            fail(what, "expected the outputs 'scores' and 'offsets' (official export) or one [1,16,S/2,S/2] "
+            fail(modelName, "expected the outputs 'scores' and 'offsets' (official export) or one [1,16,S/2,S/2] "
                        "map output (PyTorch export); not an M-LSD model?");
         info.outputName = mapTensor;
-        g.clear_output();
-        onnx::ValueInfoProto* o = g.add_output();
+        graph.clear_output();
+        onnx::ValueInfoProto* o = graph.add_output();
         o->set_name(mapTensor);
         o->mutable_type()->mutable_tensor_type()->set_elem_type(onnx::TensorProto::FLOAT);
         setTensorShape(*o, {1, 16, info.inputSize.height / 2, info.inputSize.width / 2});
@@ -405,7 +405,7 @@ private:
     // Split(const) and Concat(all const) -> initializers (the official Pad amounts).
     void foldConstantSplitConcat()
     {
-        auto* nodes = g.mutable_node();
+        auto* nodes = graph.mutable_node();
         for (int i = 0; i < nodes->size();)
         {
             const onnx::NodeProto& n = nodes->Get(i);
@@ -414,19 +414,19 @@ private:
             {
                 const onnx::TensorProto& src = *consts[n.input(0)];
                 if (src.dims_size() != 1)
-                    fail(what, "Split of a constant that is not 1-D is not supported");
-                std::vector<double> v = tensorValues(src, what);
+                    fail(modelName, "Split of a constant that is not 1-D is not supported");
+                std::vector<double> v = tensorValues(src, modelName);
                 std::vector<int64_t> parts = intsAttr(n, "split", {});
                 if (parts.empty())
                     parts.assign(n.output_size(), int64_t(v.size()) / std::max(1, n.output_size()));
                 size_t off = 0;
                 if (int(parts.size()) != n.output_size())
-                    fail(what, "Split node '" + n.name() + "' has inconsistent parts");
+                    fail(modelName, "Split node '" + n.name() + "' has inconsistent parts");
                 for (int k = 0; k < n.output_size(); k++)
                 {
                     if (parts[k] < 0 || off + size_t(parts[k]) > v.size())
-                        fail(what, "Split node '" + n.name() + "' splits past its input");
-                    *g.add_initializer() = makeTensor(n.output(k), src.data_type(),
+                        fail(modelName, "Split node '" + n.name() + "' splits past its input");
+                    *graph.add_initializer() = makeTensor(n.output(k), src.data_type(),
                                                       std::vector<double>(v.begin() + off, v.begin() + off + parts[k]));
                     off += size_t(parts[k]);
                 }
@@ -444,12 +444,12 @@ private:
                     {
                         if (consts[in]->dims_size() != 1)
                             { allConst = false; break; }
-                        std::vector<double> part = tensorValues(*consts[in], what);
+                        std::vector<double> part = tensorValues(*consts[in], modelName);
                         v.insert(v.end(), part.begin(), part.end());
                     }
                     if (allConst)
                     {
-                        *g.add_initializer() = makeTensor(n.output(0), type, v);
+                        *graph.add_initializer() = makeTensor(n.output(0), type, v);
                         folded = true;
                     }
                 }
@@ -468,7 +468,7 @@ private:
     // when it is omitted (""), as PyTorch's opset-11 export writes it. Zero is the default fill.
     void padDropDefaultValue()
     {
-        for (auto& n : *g.mutable_node())
+        for (auto& n : *graph.mutable_node())
         {
             if (n.op_type() != "Pad" || n.input_size() < 3)
                 continue;
@@ -476,8 +476,8 @@ private:
             if (!v.empty())
             {
                 if (!isConst(v))
-                    fail(what, "Pad node '" + n.name() + "' has a computed fill value; not supported");
-                std::vector<double> fill = tensorValues(*consts[v], what);
+                    fail(modelName, "Pad node '" + n.name() + "' has a computed fill value; not supported");
+                std::vector<double> fill = tensorValues(*consts[v], modelName);
                 if (fill.size() > 1 || (fill.size() == 1 && fill[0] != 0))
                     continue;  // a real fill value: left to the importer
             }
@@ -487,7 +487,7 @@ private:
 
     void clipInputsToAttributes()
     {
-        for (auto& n : *g.mutable_node())
+        for (auto& n : *graph.mutable_node())
         {
             if (n.op_type() != "Clip" || n.input_size() < 2)
                 continue;
@@ -497,10 +497,10 @@ private:
                 if (n.input(k).empty())
                     continue;
                 if (!isConst(n.input(k)))
-                    fail(what, "Clip node '" + n.name() + "' has a computed bound; not supported");
-                std::vector<double> v = tensorValues(*consts[n.input(k)], what);
+                    fail(modelName, "Clip node '" + n.name() + "' has a computed bound; not supported");
+                std::vector<double> v = tensorValues(*consts[n.input(k)], modelName);
                 if (v.size() != 1)
-                    fail(what, "Clip node '" + n.name() + "' has a non-scalar bound");
+                    fail(modelName, "Clip node '" + n.name() + "' has a non-scalar bound");
                 onnx::AttributeProto* a = n.add_attribute();
                 a->set_name(names[k]);
                 a->set_type(onnx::AttributeProto::FLOAT);
@@ -516,7 +516,7 @@ private:
     {
         std::unordered_map<std::string, std::pair<int64_t, int64_t>> hw;
         hw[inputName] = std::make_pair(int64_t(info.inputSize.height), int64_t(info.inputSize.width));
-        for (const auto& n : g.node())
+        for (const auto& n : graph.node())
         {
             if (n.input_size() == 0 || n.output_size() == 0 || !hw.count(n.input(0)))
                 continue;
@@ -543,7 +543,7 @@ private:
             }
             else if (op == "Pad" && n.input_size() > 1 && isConst(n.input(1)))
             {
-                std::vector<double> p = tensorValues(*consts[n.input(1)], what);
+                std::vector<double> p = tensorValues(*consts[n.input(1)], modelName);
                 if (p.size() == 8)
                     s = std::make_pair(s.first + int64_t(p[2] + p[6]), s.second + int64_t(p[3] + p[7]));
             }
@@ -552,13 +552,13 @@ private:
                 const std::string& sc = n.input_size() > 2 ? n.input(2) : (op == "Upsample" && n.input_size() > 1 ? n.input(1) : std::string());
                 if (!sc.empty() && isConst(sc))
                 {
-                    std::vector<double> f = tensorValues(*consts[sc], what);
+                    std::vector<double> f = tensorValues(*consts[sc], modelName);
                     if (f.size() == 4)
                         s = std::make_pair(int64_t(std::floor(s.first * f[2])), int64_t(std::floor(s.second * f[3])));
                 }
                 else if (n.input_size() > 3 && isConst(n.input(3)))
                 {
-                    std::vector<double> f = tensorValues(*consts[n.input(3)], what);
+                    std::vector<double> f = tensorValues(*consts[n.input(3)], modelName);
                     if (f.size() == 4)
                         s = std::make_pair(int64_t(f[2]), int64_t(f[3]));
                 }
@@ -574,40 +574,40 @@ private:
     // Resize(X, roi, _, sizes = Concat(Slice(Shape(X), 0, 2), hw)) -> Resize(X, roi, scales).
     void resizeSizesToScales()
     {
-        for (int i = 0; i < g.node_size(); i++)
+        for (int i = 0; i < graph.node_size(); i++)
         {
-            onnx::NodeProto& n = *g.mutable_node(i);
+            onnx::NodeProto& n = *graph.mutable_node(i);
             if (n.op_type() != "Resize" || n.input_size() < 4 || n.input(3).empty() || isConst(n.input(3)))
                 continue;
-            const onnx::NodeProto* concat = producer(g, n.input(3));
+            const onnx::NodeProto* concat = producer(graph, n.input(3));
             if (!concat || concat->op_type() != "Concat" || concat->input_size() != 2 || !isConst(concat->input(1)))
-                fail(what, "Resize node '" + n.name() + "' computes its sizes in a way the loader does not know");
-            const onnx::NodeProto* slice = producer(g, concat->input(0));
-            const onnx::NodeProto* shape = slice && slice->op_type() == "Slice" ? producer(g, slice->input(0)) : nullptr;
+                fail(modelName, "Resize node '" + n.name() + "' computes its sizes in a way the loader does not know");
+            const onnx::NodeProto* slice = producer(graph, concat->input(0));
+            const onnx::NodeProto* shape = slice && slice->op_type() == "Slice" ? producer(graph, slice->input(0)) : nullptr;
             if (!shape || shape->op_type() != "Shape" || shape->input(0) != n.input(0))
-                fail(what, "Resize node '" + n.name() + "' takes sizes that are not its input's N, C and a constant H, W");
-            std::vector<double> target = tensorValues(*consts[concat->input(1)], what);
+                fail(modelName, "Resize node '" + n.name() + "' takes sizes that are not its input's N, C and a constant H, W");
+            std::vector<double> target = tensorValues(*consts[concat->input(1)], modelName);
             auto hw = spatialSizes();
             if (target.size() != 2 || !hw.count(n.input(0)))
-                fail(what, "cannot tell the input size of Resize node '" + n.name() + "'");
+                fail(modelName, "cannot tell the input size of Resize node '" + n.name() + "'");
             std::pair<int64_t, int64_t> src = hw[n.input(0)];
             if (src.first <= 0 || src.second <= 0)
-                fail(what, "Resize node '" + n.name() + "' has an empty input");
+                fail(modelName, "Resize node '" + n.name() + "' has an empty input");
             // tf2onnx wrote absolute sizes for the input size it exported at; M-LSD's decoder
             // upsamples by whole factors, so anything else means the declared input was edited.
             const int64_t th = int64_t(target[0]), tw = int64_t(target[1]);
             if (th <= src.first || tw <= src.second || th % src.first || tw % src.second)
-                fail(what, "Resize node '" + n.name() + "' targets " + std::to_string(th) + "x" + std::to_string(tw) +
+                fail(modelName, "Resize node '" + n.name() + "' targets " + std::to_string(th) + "x" + std::to_string(tw) +
                            " from " + std::to_string(src.first) + "x" + std::to_string(src.second) +
                            ": the graph's sizes do not match its declared input size (was the input shape edited? "
                            "use Params::inputSize to run at another size)");
             std::string scalesName = n.name() + "/mlsd_scales";
-            *g.add_initializer() = makeTensor(scalesName, onnx::TensorProto::FLOAT,
+            *graph.add_initializer() = makeTensor(scalesName, onnx::TensorProto::FLOAT,
                                               {1.0, 1.0, target[0] / double(src.first), target[1] / double(src.second)});
             if (n.input(1).empty() || !isConst(n.input(1)))
             {
                 std::string roiName = n.name() + "/mlsd_roi";
-                *g.add_initializer() = makeTensor(roiName, onnx::TensorProto::FLOAT, {});
+                *graph.add_initializer() = makeTensor(roiName, onnx::TensorProto::FLOAT, {});
                 n.set_input(1, roiName);
             }
             n.set_input(2, scalesName);
@@ -619,21 +619,21 @@ private:
     // Keep only the nodes the output depends on, and the initializers they read.
     void prune()
     {
-        const int left = graph::prune(g, inputName);
+        const int left = graph::prune(graph, inputName);
         indexConstants();
         if (left == 0)
-            fail(what, "no node computes the map output");
+            fail(modelName, "no node computes the map output");
     }
 
     // The variant is told by size: M-LSD-tiny has ~0.6M weights, M-LSD ~1.5M (BN folded).
     void countWeights()
     {
         int64_t total = 0;
-        for (const auto& n : g.node())
+        for (const auto& n : graph.node())
             if (n.op_type() == "Conv")
                 for (int k = 1; k < n.input_size(); k++)
                     if (isConst(n.input(k)))
-                        total += elementCount(*consts[n.input(k)], what);
+                        total += elementCount(*consts[n.input(k)], modelName);
         info.weightCount = total;
         info.variant = total > 1000000 ? "large" : "tiny";
     }
@@ -641,10 +641,10 @@ private:
 
 } // namespace
 
-ModelInfo normalizeGraph(onnx::ModelProto& model, const std::string& what)
+ModelInfo normalizeGraph(onnx::ModelProto& model, const std::string& modelName)
 {
     CV_TRACE_FUNCTION();
-    return Normalizer(model, what).run();
+    return Normalizer(model, modelName).run();
 }
 
 }}} // namespace cv::mlsd::detail

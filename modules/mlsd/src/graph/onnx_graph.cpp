@@ -12,9 +12,9 @@ namespace mlsd {
 namespace detail {
 namespace graph {
 
-[[noreturn]] void fail(const std::string& what, const std::string& msg)
+[[noreturn]] void fail(const std::string& modelName, const std::string& msg)
 {
-    CV_Error(Error::StsBadArg, "mlsd: " + what + ": " + msg);
+    CV_Error(Error::StsBadArg, "mlsd: " + modelName + ": " + msg);
 }
 
 const onnx::AttributeProto* findAttr(const onnx::NodeProto& node, const char* name)
@@ -51,27 +51,27 @@ onnx::AttributeProto stringAttr(const char* name, const std::string& v)
     return a;
 }
 
-int64_t elementCount(const onnx::TensorProto& t, const std::string& what)
+int64_t elementCount(const onnx::TensorProto& t, const std::string& modelName)
 {
     int64_t n = 1;
     for (int64_t d : t.dims())
     {
         if (d < 0 || (d > 0 && n > (int64_t(1) << 40) / d))
-            fail(what, "tensor '" + t.name() + "' declares an invalid or huge shape");
+            fail(modelName, "tensor '" + t.name() + "' declares an invalid or huge shape");
         n *= d;
     }
     return n;
 }
 
 // Values of a numeric constant as doubles; checks that the stored data matches the declared shape.
-std::vector<double> tensorValues(const onnx::TensorProto& t, const std::string& what)
+std::vector<double> tensorValues(const onnx::TensorProto& t, const std::string& modelName)
 {
-    const int64_t n = elementCount(t, what);
+    const int64_t n = elementCount(t, modelName);
     std::vector<double> v;
     const std::string& raw = t.raw_data();
     auto need = [&](size_t have, size_t elemSize) {
         if (have != size_t(n) * elemSize)
-            fail(what, "tensor '" + t.name() + "' holds " + std::to_string(have / std::max<size_t>(elemSize, 1)) +
+            fail(modelName, "tensor '" + t.name() + "' holds " + std::to_string(have / std::max<size_t>(elemSize, 1)) +
                            " values but declares " + std::to_string(n));
     };
     switch (t.data_type())
@@ -89,7 +89,7 @@ std::vector<double> tensorValues(const onnx::TensorProto& t, const std::string& 
         else { need(t.int32_data_size(), 1); v.assign(t.int32_data().begin(), t.int32_data().end()); }
         break;
     default:
-        fail(what, "constant '" + t.name() + "' has an unsupported data type " + std::to_string(t.data_type()));
+        fail(modelName, "constant '" + t.name() + "' has an unsupported data type " + std::to_string(t.data_type()));
     }
     return v;
 }
@@ -130,82 +130,82 @@ void setTensorShape(onnx::ValueInfoProto& vi, const std::vector<int64_t>& dims)
     }
 }
 
-Initializers initializers(onnx::GraphProto& g)
+Initializers initializers(onnx::GraphProto& graph)
 {
     Initializers r;
-    for (auto& t : *g.mutable_initializer())
+    for (auto& t : *graph.mutable_initializer())
         r[t.name()] = &t;
     return r;
 }
 
-const onnx::NodeProto* producer(const onnx::GraphProto& g, const std::string& tensor)
+const onnx::NodeProto* producer(const onnx::GraphProto& graph, const std::string& tensor)
 {
-    for (const auto& n : g.node())
+    for (const auto& n : graph.node())
         for (const auto& out : n.output())
             if (out == tensor) return &n;
     return nullptr;
 }
 
-std::unordered_map<std::string, int> producerIndex(const onnx::GraphProto& g)
+std::unordered_map<std::string, int> producerIndex(const onnx::GraphProto& graph)
 {
     std::unordered_map<std::string, int> r;
-    for (int i = 0; i < g.node_size(); i++)
-        for (const auto& o : g.node(i).output())
+    for (int i = 0; i < graph.node_size(); i++)
+        for (const auto& o : graph.node(i).output())
             r[o] = i;
     return r;
 }
 
-std::vector<onnx::NodeProto*> consumers(onnx::GraphProto& g, const std::string& tensor)
+std::vector<onnx::NodeProto*> consumers(onnx::GraphProto& graph, const std::string& tensor)
 {
     std::vector<onnx::NodeProto*> r;
-    for (auto& n : *g.mutable_node())
+    for (auto& n : *graph.mutable_node())
         for (const auto& in : n.input())
             if (in == tensor) { r.push_back(&n); break; }
     return r;
 }
 
-std::unordered_map<std::string, int> useCounts(const onnx::GraphProto& g)
+std::unordered_map<std::string, int> useCounts(const onnx::GraphProto& graph)
 {
     std::unordered_map<std::string, int> uses;
-    for (const auto& n : g.node())
+    for (const auto& n : graph.node())
         for (const auto& in : n.input())
             uses[in]++;
-    for (const auto& o : g.output())
+    for (const auto& o : graph.output())
         uses[o.name()] += 2;
     return uses;
 }
 
-bool isGraphOutput(const onnx::GraphProto& g, const std::string& tensor)
+bool isGraphOutput(const onnx::GraphProto& graph, const std::string& tensor)
 {
-    for (const auto& o : g.output())
+    for (const auto& o : graph.output())
         if (o.name() == tensor) return true;
     return false;
 }
 
-void renameInputs(onnx::GraphProto& g, const std::string& from, const std::string& to)
+void renameInputs(onnx::GraphProto& graph, const std::string& from, const std::string& to)
 {
-    for (auto& n : *g.mutable_node())
+    for (auto& n : *graph.mutable_node())
         for (auto& in : *n.mutable_input())
             if (in == from) in = to;
-    for (auto& out : *g.mutable_output())
+    for (auto& out : *graph.mutable_output())
         if (out.name() == from) out.set_name(to);
 }
 
-void deleteNodes(onnx::GraphProto& g, std::vector<int> indices)
+void deleteNodes(onnx::GraphProto& graph, std::vector<int> indices)
 {
     std::sort(indices.begin(), indices.end());
     for (int j = int(indices.size()) - 1; j >= 0; j--)
-        g.mutable_node()->DeleteSubrange(indices[j], 1);
+        graph.mutable_node()->DeleteSubrange(indices[j], 1);
 }
 
-int prune(onnx::GraphProto& g, const std::string& imageInput)
+int prune(onnx::GraphProto& graph, const std::string& imageInput)
 {
     std::unordered_set<std::string> live;
-    for (const auto& o : g.output()) live.insert(o.name());
-    std::vector<bool> keep(g.node_size(), false);
-    for (int i = g.node_size() - 1; i >= 0; i--)
+    for (const auto& o : graph.output()) live.insert(o.name());
+    std::vector<bool> keep(graph.node_size(), false);
+    for (int i = graph.node_size() - 1; i >= 0; i--)
     {
-        const onnx::NodeProto& n = g.node(i);
+        const onnx::NodeProto& n = graph.node(i);
         bool needed = false;
         for (const auto& out : n.output()) needed = needed || live.count(out);
         if (!needed) continue;
@@ -213,31 +213,31 @@ int prune(onnx::GraphProto& g, const std::string& imageInput)
         for (const auto& in : n.input()) live.insert(in);
     }
     google::protobuf::RepeatedPtrField<onnx::NodeProto> kept;
-    for (int i = 0; i < g.node_size(); i++)
-        if (keep[i]) kept.Add()->Swap(g.mutable_node(i));
-    g.mutable_node()->Swap(&kept);
+    for (int i = 0; i < graph.node_size(); i++)
+        if (keep[i]) kept.Add()->Swap(graph.mutable_node(i));
+    graph.mutable_node()->Swap(&kept);
 
     google::protobuf::RepeatedPtrField<onnx::TensorProto> inits;
-    for (auto& t : *g.mutable_initializer())
+    for (auto& t : *graph.mutable_initializer())
         if (live.count(t.name())) inits.Add()->Swap(&t);
-    g.mutable_initializer()->Swap(&inits);
+    graph.mutable_initializer()->Swap(&inits);
     // Initializers listed as graph inputs (older exporters) go with them.
     google::protobuf::RepeatedPtrField<onnx::ValueInfoProto> ins;
-    for (auto& in : *g.mutable_input())
+    for (auto& in : *graph.mutable_input())
         if (in.name() == imageInput || live.count(in.name())) ins.Add()->Swap(&in);
-    g.mutable_input()->Swap(&ins);
-    return g.node_size();
+    graph.mutable_input()->Swap(&ins);
+    return graph.node_size();
 }
 
 
-std::string imageInput(const onnx::GraphProto& g)
+std::string imageInput(const onnx::GraphProto& graph)
 {
     std::unordered_set<std::string> inits;
-    for (const auto& t : g.initializer())
+    for (const auto& t : graph.initializer())
         inits.insert(t.name());
     std::string name;
     int count = 0;
-    for (const auto& in : g.input())
+    for (const auto& in : graph.input())
         if (!inits.count(in.name())) { name = in.name(); count++; }
     return count == 1 ? name : std::string();
 }

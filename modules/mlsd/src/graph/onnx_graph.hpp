@@ -20,8 +20,8 @@ namespace mlsd {
 namespace detail {
 namespace graph {
 
-//! cv::Exception (StsBadArg) "mlsd: <what>: <msg>": every rewrite refuses a graph this way.
-[[noreturn]] void fail(const std::string& what, const std::string& msg);
+//! cv::Exception (StsBadArg) "mlsd: <modelName>: <msg>": every rewrite refuses a graph this way.
+[[noreturn]] void fail(const std::string& modelName, const std::string& msg);
 
 //! A node's attribute by name, nullptr when absent.
 const onnx::AttributeProto* findAttr(const onnx::NodeProto& node, const char* name);
@@ -33,40 +33,40 @@ onnx::AttributeProto intAttr(const char* name, int64_t v);
 onnx::AttributeProto stringAttr(const char* name, const std::string& v);
 
 //! Number of elements a tensor declares; fails on negative or huge shapes.
-int64_t elementCount(const onnx::TensorProto& t, const std::string& what);
+int64_t elementCount(const onnx::TensorProto& t, const std::string& modelName);
 //! Values of a numeric constant (float32, int64, int32) as doubles; checks that the stored data
 //! matches the declared shape.
-std::vector<double> tensorValues(const onnx::TensorProto& t, const std::string& what);
+std::vector<double> tensorValues(const onnx::TensorProto& t, const std::string& modelName);
 //! A 1-D constant of @p dataType holding @p values.
 onnx::TensorProto makeTensor(const std::string& name, int dataType, const std::vector<double>& values);
 //! A value's declared dimensions, -1 for symbolic ones; empty when it declares no shape.
 std::vector<int64_t> tensorShape(const onnx::ValueInfoProto& vi);
 void setTensorShape(onnx::ValueInfoProto& vi, const std::vector<int64_t>& dims);
 
-//! Initializers by name (pointers into @p g: rebuild after adding or removing initializers).
+//! Initializers by name (pointers into @p graph: rebuild after adding or removing initializers).
 typedef std::unordered_map<std::string, onnx::TensorProto*> Initializers;
-Initializers initializers(onnx::GraphProto& g);
+Initializers initializers(onnx::GraphProto& graph);
 
 //! The node that produces @p tensor, nullptr for graph inputs and constants.
-const onnx::NodeProto* producer(const onnx::GraphProto& g, const std::string& tensor);
+const onnx::NodeProto* producer(const onnx::GraphProto& graph, const std::string& tensor);
 //! Index of the node producing each tensor (a snapshot: rebuild after editing nodes).
-std::unordered_map<std::string, int> producerIndex(const onnx::GraphProto& g);
+std::unordered_map<std::string, int> producerIndex(const onnx::GraphProto& graph);
 //! The nodes that read @p tensor, in graph order.
-std::vector<onnx::NodeProto*> consumers(onnx::GraphProto& g, const std::string& tensor);
+std::vector<onnx::NodeProto*> consumers(onnx::GraphProto& graph, const std::string& tensor);
 //! How often each tensor is read by a node; a graph output counts 2 more, so that a rewrite
 //! asking "read once?" never fuses an output away (a snapshot, as producerIndex).
-std::unordered_map<std::string, int> useCounts(const onnx::GraphProto& g);
-bool isGraphOutput(const onnx::GraphProto& g, const std::string& tensor);
+std::unordered_map<std::string, int> useCounts(const onnx::GraphProto& graph);
+bool isGraphOutput(const onnx::GraphProto& graph, const std::string& tensor);
 
 //! Every read of @p from (node inputs and graph outputs) becomes a read of @p to.
-void renameInputs(onnx::GraphProto& g, const std::string& from, const std::string& to);
+void renameInputs(onnx::GraphProto& graph, const std::string& from, const std::string& to);
 //! Removes the nodes at @p indices (any order, no duplicates).
-void deleteNodes(onnx::GraphProto& g, std::vector<int> indices);
+void deleteNodes(onnx::GraphProto& graph, std::vector<int> indices);
 //! Keeps only the nodes the graph outputs depend on, the initializers they read and the graph
 //! inputs among those (and @p imageInput); returns the number of nodes left.
-int prune(onnx::GraphProto& g, const std::string& imageInput);
+int prune(onnx::GraphProto& graph, const std::string& imageInput);
 //! The graph's one input that is not an initializer ("" when there is none or several).
-std::string imageInput(const onnx::GraphProto& g);
+std::string imageInput(const onnx::GraphProto& graph);
 
 }}}} // namespace cv::mlsd::detail::graph
 

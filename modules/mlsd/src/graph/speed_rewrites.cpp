@@ -33,9 +33,9 @@ using namespace graph;
 // as TensorFlow's SAME, which for a 3x3 stride-2 kernel on an even size is exactly those pads
 // (0 before, 1 after), computed by the convolution itself; M-LSD's input sizes are multiples
 // of 32, so every stride-2 input is even.
-int padIntoConvolution(onnx::GraphProto& g, const std::string& what)
+int padIntoConvolution(onnx::GraphProto& graph, const std::string& modelName)
 {
-    Initializers consts = initializers(g);
+    Initializers consts = initializers(graph);
     auto isConst = [&consts](const std::string& name) { return consts.count(name) != 0; };
     auto isSameUpper = [&](const onnx::NodeProto& conv, const std::vector<int64_t>& pads) {
         const onnx::AttributeProto* autoPad = findAttr(conv, "auto_pad");
@@ -55,7 +55,7 @@ int padIntoConvolution(onnx::GraphProto& g, const std::string& what)
         a->set_s("SAME_UPPER");
     };
     int merged = 0;
-    for (auto& n : *g.mutable_node())
+    for (auto& n : *graph.mutable_node())
     {
         if (n.op_type() == "Conv")
         {
@@ -68,12 +68,12 @@ int padIntoConvolution(onnx::GraphProto& g, const std::string& what)
         const onnx::AttributeProto* mode = findAttr(n, "mode");
         if (mode && mode->s() != "constant")
             continue;
-        const std::vector<double> pads = tensorValues(*consts[n.input(1)], what);  // NCHW begins, then ends
+        const std::vector<double> pads = tensorValues(*consts[n.input(1)], modelName);  // NCHW begins, then ends
         if (pads.size() != 8)
             continue;
         const std::vector<int64_t> spatial = {int64_t(pads[2]), int64_t(pads[3]), int64_t(pads[6]), int64_t(pads[7])};
-        std::vector<onnx::NodeProto*> users = consumers(g, n.output(0));
-        const bool isOutput = isGraphOutput(g, n.output(0));
+        std::vector<onnx::NodeProto*> users = consumers(graph, n.output(0));
+        const bool isOutput = isGraphOutput(graph, n.output(0));
         if (pads[0] || pads[1] || pads[4] || pads[5] || users.size() != 1 || isOutput ||
             users[0]->input(0) != n.output(0) || !isSameUpper(*users[0], spatial) ||
             intsAttr(*users[0], "pads", {0, 0, 0, 0}) != std::vector<int64_t>{0, 0, 0, 0})
@@ -83,7 +83,7 @@ int padIntoConvolution(onnx::GraphProto& g, const std::string& what)
         merged++;
     }
     if (merged)
-        prune(g, imageInput(g));  // the Pads nothing reads any more
+        prune(graph, imageInput(graph));  // the Pads nothing reads any more
     return merged;
 }
 
@@ -96,15 +96,15 @@ int routeFastConvolutions(onnx::ModelProto& model, const std::string& kernel, in
     // A graph holding the op type is importable only once the layer is registered.
     registerFastConvolutionLayer();
 
-    onnx::GraphProto& g = *model.mutable_graph();
-    const Initializers inits = initializers(g);
-    std::unordered_map<std::string, int> uses = useCounts(g);
+    onnx::GraphProto& graph = *model.mutable_graph();
+    const Initializers inits = initializers(graph);
+    std::unordered_map<std::string, int> uses = useCounts(graph);
 
     int routed = 0;
     std::vector<int> dropped;
-    for (int i = 0; i < g.node_size(); i++)
+    for (int i = 0; i < graph.node_size(); i++)
     {
-        onnx::NodeProto& n = *g.mutable_node(i);
+        onnx::NodeProto& n = *graph.mutable_node(i);
         if (n.op_type() != "Conv" || n.input_size() < 2 || !inits.count(n.input(1)))
             continue;
         const onnx::TensorProto& w = *inits.at(n.input(1));
@@ -132,9 +132,9 @@ int routeFastConvolutions(onnx::ModelProto& model, const std::string& kernel, in
         int act = fast_convolution::ACT_NONE;
         if (uses[n.output(0)] == 1)
         {
-            for (int j = 0; j < g.node_size(); j++)
+            for (int j = 0; j < graph.node_size(); j++)
             {
-                const onnx::NodeProto& m = g.node(j);
+                const onnx::NodeProto& m = graph.node(j);
                 if (m.input_size() < 1 || m.input(0) != n.output(0))
                     continue;
                 const onnx::AttributeProto* lo = findAttr(m, "min");
@@ -163,42 +163,42 @@ int routeFastConvolutions(onnx::ModelProto& model, const std::string& kernel, in
             *n.add_attribute() = intAttr("mlsd_precision", precision);
         routed++;
     }
-    deleteNodes(g, dropped);
+    deleteNodes(graph, dropped);
 
     // Residual Adds (the encoder's inverted residuals, the decoder's block B) of a routed
     // convolution's output, used by nothing else, and a tensor computed before that convolution:
     // the layer adds it as it writes its output, one pass over memory less than an Eltwise layer.
-    std::unordered_map<std::string, int> producer = producerIndex(g);
-    uses = useCounts(g);
+    std::unordered_map<std::string, int> producer = producerIndex(graph);
+    uses = useCounts(graph);
     std::vector<int> adds;
-    for (int i = 0; i < g.node_size(); i++)
+    for (int i = 0; i < graph.node_size(); i++)
     {
-        const onnx::NodeProto& add = g.node(i);
+        const onnx::NodeProto& add = graph.node(i);
         if (add.op_type() != "Add" || add.input_size() != 2 || add.input(0) == add.input(1))
             continue;
         for (int k = 0; k < 2; k++)
         {
-            const std::string& mine = add.input(k);
-            const std::string& other = add.input(1 - k);
-            if (!producer.count(mine) || uses[mine] != 1 || inits.count(other))
+            const std::string& convOutput = add.input(k);
+            const std::string& residual = add.input(1 - k);
+            if (!producer.count(convOutput) || uses[convOutput] != 1 || inits.count(residual))
                 continue;
-            onnx::NodeProto& conv = *g.mutable_node(producer[mine]);
+            onnx::NodeProto& conv = *graph.mutable_node(producer[convOutput]);
             bool fused = false;  // already has a residual, or changes the size (stride 2)
             for (const auto& a : conv.attribute())
                 fused = fused || a.name() == "mlsd_residual" || a.name() == "mlsd_stride";
-            // The other operand must exist when the convolution runs: a graph input, or made by
+            // The residual operand must exist when the convolution runs: a graph input, or made by
             // an earlier node (the importer builds layers in node order).
-            const bool before = !producer.count(other) || producer[other] < producer[mine];
+            const bool before = !producer.count(residual) || producer[residual] < producer[convOutput];
             if (conv.op_type() != kFastConvolutionOp || fused || !before)
                 continue;
-            conv.add_input(other);
+            conv.add_input(residual);
             *conv.add_attribute() = intAttr("mlsd_residual", 1);
             conv.set_output(0, add.output(0));
             adds.push_back(i);
             break;
         }
     }
-    deleteNodes(g, adds);
+    deleteNodes(graph, adds);
     return routed;
 }
 
