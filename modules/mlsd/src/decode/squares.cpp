@@ -54,7 +54,8 @@ const int kSuppression = 2;          // half of the 5 x 5 suppression / merge wi
 const size_t kMaxSquares = 100000;   // safety bound (not official), see decodeSquares' doc
 const double kPi = 3.14159265358979323846;
 
-struct Seg
+// End points in output-map px, float64 as the official NumPy code computes them.
+struct MapSegment
 {
     double x1, y1, x2, y2;
 };
@@ -96,7 +97,7 @@ double degrees(double y, double x)
 }
 
 // Step 1: centres -> segments in map px (score > threshold, longer than 20 map px).
-std::vector<Seg> mapSegments(const Mat& maps, const SquareParams& p)
+std::vector<MapSegment> mapSegments(const Mat& maps, const SquareParams& p)
 {
     std::vector<float> score;
     const std::vector<detail::Centre> centres = detail::topCentres(maps, p.topK, score);
@@ -105,7 +106,7 @@ std::vector<Seg> mapSegments(const Mat& maps, const SquareParams& p)
     const float* dys = maps.ptr<float>(0, detail::kTpStartDy);
     const float* dxe = maps.ptr<float>(0, detail::kTpEndDx);
     const float* dye = maps.ptr<float>(0, detail::kTpEndDy);
-    std::vector<Seg> segs;
+    std::vector<MapSegment> segs;
     for (const detail::Centre& c : centres)
     {
         const int i = c.index, x = i % w, y = i / w;
@@ -113,7 +114,7 @@ std::vector<Seg> mapSegments(const Mat& maps, const SquareParams& p)
         const float ex = dxs[i] - dxe[i], ey = dys[i] - dye[i];
         if (!(c.score > p.scoreThreshold) || !(std::sqrt(ex * ex + ey * ey) > float(kMinLengthMap)))
             continue;
-        Seg s{x + double(dxs[i]), y + double(dys[i]), x + double(dxe[i]), y + double(dye[i])};
+        MapSegment s{x + double(dxs[i]), y + double(dys[i]), x + double(dxe[i]), y + double(dye[i])};
         // A broken model's maps can hold NaN or absurd displacements; no real segment ends a
         // million map px away, and such values would only poison the Hough space.
         const double lim = 1e6;
@@ -128,7 +129,7 @@ std::vector<Seg> mapSegments(const Mat& maps, const SquareParams& p)
 // origin // 1, angle // 2 degrees); a cell that is the maximum of its 5 x 5 window (ties keep
 // every tied cell, like the official max-pool test) becomes one merged line: the bounding box of
 // all end points in its window, as a diagonal chosen by the cell's first segment's angle.
-std::vector<Seg> mergeSegments(const std::vector<Seg>& segs)
+std::vector<MapSegment> mergeSegments(const std::vector<MapSegment>& segs)
 {
     struct Cell
     {
@@ -138,7 +139,7 @@ std::vector<Seg> mergeSegments(const std::vector<Seg>& segs)
     std::vector<double> theta(segs.size());
     for (size_t k = 0; k < segs.size(); k++)
     {
-        const Seg& s = segs[k];
+        const MapSegment& s = segs[k];
         const double dx = s.x1 - s.x2, dy = s.y1 - s.y2;
         const double a = dy, b = -dx, c = a * s.x1 + b * s.y1;
         const double d = std::abs(-c) / std::sqrt(a * a + b * b + 1e-10);
@@ -179,7 +180,7 @@ std::vector<Seg> mergeSegments(const std::vector<Seg>& segs)
     // tf.math.top_k order: more votes first, then the lower flattened index.
     std::stable_sort(peaks.begin(), peaks.end(), [](const Peak& a, const Peak& b) { return a.votes > b.votes; });
 
-    std::vector<Seg> merged;
+    std::vector<MapSegment> merged;
     for (const Peak& pk : peaks)
     {
         const int64_t row = pk.key / kThetaBins, col = pk.key % kThetaBins;
@@ -192,7 +193,7 @@ std::vector<Seg> mergeSegments(const std::vector<Seg>& segs)
                     continue;
                 for (int m : n->members)
                 {
-                    const Seg& s = segs[m];
+                    const MapSegment& s = segs[m];
                     xMin = std::min(xMin, std::min(s.x1, s.x2));
                     xMax = std::max(xMax, std::max(s.x1, s.x2));
                     yMin = std::min(yMin, std::min(s.y1, s.y2));
@@ -200,7 +201,7 @@ std::vector<Seg> mergeSegments(const std::vector<Seg>& segs)
                 }
             }
         const double deg = theta[cells[pk.key].members.front()];
-        merged.push_back(deg >= 90 ? Seg{xMin, yMax, xMax, yMin} : Seg{xMin, yMin, xMax, yMax});
+        merged.push_back(deg >= 90 ? MapSegment{xMin, yMax, xMax, yMin} : MapSegment{xMin, yMin, xMax, yMax});
     }
     return merged;
 }
@@ -211,13 +212,13 @@ struct LineGeometry
     int n;
     std::vector<double> a, b, c, length;
     std::vector<Point2d> centre;
-    const std::vector<Seg>& lines;
+    const std::vector<MapSegment>& lines;
 
-    explicit LineGeometry(const std::vector<Seg>& l) : n(int(l.size())), a(n), b(n), c(n), length(n), centre(n), lines(l)
+    explicit LineGeometry(const std::vector<MapSegment>& l) : n(int(l.size())), a(n), b(n), c(n), length(n), centre(n), lines(l)
     {
         for (int k = 0; k < n; k++)
         {
-            const Seg& s = l[k];
+            const MapSegment& s = l[k];
             const double dx = s.x1 - s.x2, dy = s.y1 - s.y2;
             length[k] = std::sqrt(dx * dx + dy * dy);
             centre[k] = Point2d((s.x1 + s.x2) / 2.0, (s.y1 + s.y2) / 2.0);
@@ -239,7 +240,7 @@ struct LineGeometry
     // Distances of @p p to line @p k's two ends, nearer first.
     Vec2d endDistances(Point p, int k) const
     {
-        const Seg& s = lines[k];
+        const MapSegment& s = lines[k];
         // sqrt of the sum of squares, as NumPy: hypot() can differ in the last bit, and the
         // distances are compared with the lines' lengths.
         const double d1 = std::sqrt((p.x - s.x1) * (p.x - s.x1) + (p.y - s.y1) * (p.y - s.y1));
@@ -461,7 +462,7 @@ void decodeSquares(InputArray _maps, Size inputSize, Size imageSize, const Squar
         CV_Error(Error::StsBadArg, "mlsd: decodeSquares needs positive input and image sizes");
     const Size mapSize(maps.size[3], maps.size[2]);
 
-    const std::vector<Seg> merged = mergeSegments(mapSegments(maps, params));
+    const std::vector<MapSegment> merged = mergeSegments(mapSegments(maps, params));
     const LineGeometry geometry(merged);
     std::vector<Corner> byClass[4];
     std::vector<Point> candidates;

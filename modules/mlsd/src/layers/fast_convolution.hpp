@@ -94,10 +94,10 @@ struct WinogradChunk
     size_t planeStride, rowLen, phaseOffset;
     int cin, cout;
     int ty0, rows;         //!< first tile row, tile rows
-    int tx0, cw;           //!< first tile column, tile columns (a multiple of VEC)
-    size_t positions;      //!< floats per channel in V and M (>= rows * cw, whole kernel tiles)
+    int tx0, tileCols;     //!< first tile column, tile columns (a multiple of VEC)
+    size_t positions;      //!< floats per channel in V and products (>= rows * tileCols, whole kernel tiles)
     float* V;              //!< [(M + 2)^2][cin][positions], transformed input
-    float* M;              //!< [(M + 2)^2][cout][positions], the GEMMs' products
+    float* products;       //!< [(M + 2)^2][cout][positions], the GEMMs' products
     const float* bias;
     int activation;
     // Output: cout planes, outPlaneStride apart, of rows outRowLen apart in M phases
@@ -146,7 +146,7 @@ struct QuantizeJob
 {
     const float* input;    //!< cin planes of height x width
     int cin, height, width, dilation;
-    int wp;                //!< padded row length, width + 2 dilation
+    int paddedWidth;       //!< padded row length, width + 2 dilation
     size_t planeStride;    //!< of the output planes, in pairs
     float invScale;        //!< 1 / the input's scale
     int limit;             //!< quantised values are saturated to +-limit

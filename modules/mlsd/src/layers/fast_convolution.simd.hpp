@@ -175,16 +175,16 @@ inline void outputTransform(const v_float32* x, v_float32* y)
     y[3] = add(v_fma(vx_setall_f32(8.f), e, b), x[5]);
 }
 
-// One chunk, tile rows [ty0, ty0 + rows) x columns [tx0, tx0 + cw): V[xi][c][r * cw + tx] for all
-// input channels.
+// One chunk, tile rows [ty0, ty0 + rows) x columns [tx0, tx0 + tileCols): V[xi][c][r * tileCols + tx]
+// for all input channels.
 void winogradInput(const WinogradChunk& w)
 {
     for (int c = 0; c < w.cin; c++)
         for (int r = 0; r < w.rows; r++)
         {
             const float* base = w.padded + size_t(c) * w.planeStride + size_t(M * (w.ty0 + r)) * w.rowLen + w.tx0;
-            float* v = w.V + size_t(c) * w.positions + size_t(r) * w.cw;
-            for (int tx = 0; tx < w.cw; tx += VEC)
+            float* v = w.V + size_t(c) * w.positions + size_t(r) * w.tileCols;
+            for (int tx = 0; tx < w.tileCols; tx += VEC)
             {
                 v_float32 t[N][N];  // B^T d, column by column
                 for (int j = 0; j < N; j++)
@@ -208,8 +208,8 @@ void winogradInput(const WinogradChunk& w)
         }
 }
 
-// M[xi][o][r * cw + tx] -> the M x M outputs of those tiles, plus bias and activation, into
-// output rows stored in M phases (outRowLen apart, phases outPhaseOffset apart).
+// products[xi][o][r * tileCols + tx] -> the M x M outputs of those tiles, plus bias and
+// activation, into output rows stored in M phases (outRowLen apart, phases outPhaseOffset apart).
 void winogradOutput(const WinogradChunk& w)
 {
     const v_float32 zero = vx_setzero_f32(), six = vx_setall_f32(6.f);
@@ -218,9 +218,9 @@ void winogradOutput(const WinogradChunk& w)
         const v_float32 bias = vx_setall_f32(w.bias[o]);
         for (int r = 0; r < w.rows; r++)
         {
-            const float* m = w.M + size_t(o) * w.positions + size_t(r) * w.cw;
+            const float* m = w.products + size_t(o) * w.positions + size_t(r) * w.tileCols;
             float* out = w.out + size_t(o) * w.outPlaneStride + size_t(M * (w.ty0 + r)) * w.outRowLen + w.tx0;
-            for (int tx = 0; tx < w.cw; tx += VEC)
+            for (int tx = 0; tx < w.tileCols; tx += VEC)
             {
                 v_float32 t[M][N];  // A^T x, column by column
                 for (int j = 0; j < N; j++)

@@ -150,16 +150,16 @@ void quantize(const QuantizeJob& j, int pairBegin, int pairEnd)
         uint32_t* plane = j.output + size_t(pr) * j.planeStride;
         // Zeros where no input goes: d rows above (and d columns of the first row), then after
         // each row its right padding and the next row's left, then the rest of the plane.
-        std::fill(plane, plane + size_t(d) * j.wp + d, 0u);
+        std::fill(plane, plane + size_t(d) * j.paddedWidth + d, 0u);
         for (int y = 0; y < H; y++)
-            std::fill(plane + size_t(y + d) * j.wp + d + W, plane + size_t(y + d + 1) * j.wp + d, 0u);
-        std::fill(plane + size_t(H + d) * j.wp + d, plane + j.planeStride, 0u);
+            std::fill(plane + size_t(y + d) * j.paddedWidth + d + W, plane + size_t(y + d + 1) * j.paddedWidth + d, 0u);
+        std::fill(plane + size_t(H + d) * j.paddedWidth + d, plane + j.planeStride, 0u);
         const float* ch[2];
         for (int i = 0; i < 2; i++)
             ch[i] = 2 * pr + i < j.cin ? j.input + size_t(2 * pr + i) * H * W : nullptr;
         for (int y = 0; y < H; y++)
         {
-            uint32_t* row = plane + size_t(y + d) * j.wp + d;
+            uint32_t* row = plane + size_t(y + d) * j.paddedWidth + d;
             for (int x = 0; x < W; x += VEC)
             {
                 const __mmask16 mask = W - x >= VEC ? __mmask16(0xFFFF) : __mmask16((1u << (W - x)) - 1);

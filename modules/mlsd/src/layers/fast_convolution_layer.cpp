@@ -76,12 +76,12 @@ public:
 
         // PRECISION_INT16: the 3x3 layers run the INT16 kernel, direct (the 1x1 ones, memory-bound
         // in M-LSD, stay FP32: doc/performance.md, "Reduced precision").
-        int16 = taps == 9 && stride == 1 && params.get<int>("mlsd_precision", LineSegmentDetector::PRECISION_FP32) == LineSegmentDetector::PRECISION_INT16;
-        if (int16)
+        runsInt16 = taps == 9 && stride == 1 && params.get<int>("mlsd_precision", LineSegmentDetector::PRECISION_FP32) == LineSegmentDetector::PRECISION_INT16;
+        if (runsInt16)
             packInt16(w);
 
         // Winograd F(4x4, 3x3) where it pays (see useWinograd).
-        winograd = !int16 && taps == 9 && stride == 1 && dilation == 1 && cin >= 32 && cout >= 32 && kernel.winogradInput;
+        winograd = !runsInt16 && taps == 9 && stride == 1 && dilation == 1 && cin >= 32 && cout >= 32 && kernel.winogradInput;
         if (winograd)
         {
             // U[xi] = (G g G^T) per (o, c), packed per xi as the 1x1 kernel reads weights, with
@@ -141,7 +141,7 @@ public:
             internals.assign(1, dnn::MatShape{1, int(size_t(cin) * 4 * g.phaseStride)});
             return false;
         }
-        if (int16)
+        if (runsInt16)
         {
             // A pair of s16 is 4 bytes a position, as a float: the planes fit a float buffer.
             const Geometry g = geometry(inputs[0][2], inputs[0][3], int16Kernel.tileSize);
@@ -174,7 +174,7 @@ public:
             return forward1x1(src, skip, dst, internals);
         if (stride == 2)
             return forwardStride2(src, dst, internals);
-        if (int16)
+        if (runsInt16)
             return forwardInt16(src, skip, dst, internals);
         if (useWinograd(src.size[2], src.size[3]))
             return forwardWinograd(src, skip, dst, internals);
@@ -184,8 +184,8 @@ public:
         fast_convolution::Problem p = problem();
         p.input = padded;
         p.planeStride = g.planeStride;
-        setTapOffsets(p.offsets, g.wp, d);
-        setOutputPlanes(p, H, W, g.wp);
+        setTapOffsets(p.offsets, g.paddedWidth, d);
+        setOutputPlanes(p, H, W, g.paddedWidth);
 
         for (int n = 0; n < src.size[0]; n++)
         {
@@ -196,14 +196,14 @@ public:
                 {
                     float* plane = padded + size_t(c) * g.planeStride;
                     const float* s = in + size_t(c) * H * W;
-                    std::fill(plane, plane + size_t(d) * g.wp + d, 0.f);
+                    std::fill(plane, plane + size_t(d) * g.paddedWidth + d, 0.f);
                     for (int y = 0; y < H; y++)
                     {
-                        float* row = plane + size_t(y + d) * g.wp + d;
+                        float* row = plane + size_t(y + d) * g.paddedWidth + d;
                         std::copy(s + size_t(y) * W, s + size_t(y + 1) * W, row);
                         std::fill(row + W, row + W + 2 * d, 0.f);  // right pad, next row's left pad
                     }
-                    std::fill(plane + size_t(H + d) * g.wp + d, plane + g.planeStride, 0.f);
+                    std::fill(plane + size_t(H + d) * g.paddedWidth + d, plane + g.planeStride, 0.f);
                 }
             });
             p.output = dst.ptr<float>(n);
@@ -227,8 +227,8 @@ public:
         p.planeStride = 4 * g.phaseStride;
         for (int ky = 0; ky < 3; ky++)
             for (int kx = 0; kx < 3; kx++)
-                p.offsets[ky * 3 + kx] = int(((ky % 2) * 2 + kx % 2) * g.phaseStride) + (ky / 2) * g.wp + kx / 2;
-        setOutputPlanes(p, Ho, Wo, g.wp);
+                p.offsets[ky * 3 + kx] = int(((ky % 2) * 2 + kx % 2) * g.phaseStride) + (ky / 2) * g.phaseWidth + kx / 2;
+        setOutputPlanes(p, Ho, Wo, g.phaseWidth);
         for (int n = 0; n < src.size[0]; n++)
         {
             const float* in = src.ptr<float>(n);
@@ -247,7 +247,7 @@ public:
                         const int y = 2 * row + py - padTop;
                         if (y < 0 || y >= H)
                             continue;
-                        float* d = plane + size_t(row) * g.wp;
+                        float* d = plane + size_t(row) * g.phaseWidth;
                         const float* sr = s + size_t(y) * W + x0;
                         for (int col = c0; col < c1; col++)
                             d[col] = sr[2 * col];
@@ -333,7 +333,7 @@ public:
             j.height = H;
             j.width = W;
             j.dilation = d;
-            j.wp = g.wp;
+            j.paddedWidth = g.paddedWidth;
             j.planeStride = g.planeStride;
             j.invScale = 1.f / sx;
             j.limit = kActivationLimit;
@@ -344,7 +344,7 @@ public:
             p.input = planes;
             p.planeStride = g.planeStride;
             p.pairs = pairs;
-            setTapOffsets(p.offsets, g.wp, d);
+            setTapOffsets(p.offsets, g.paddedWidth, d);
             p.weights = packed16.data();
             p.scale = scaleNow.data();
             p.bias = bias.data();
@@ -352,7 +352,7 @@ public:
             p.output = dst.ptr<float>(n);
             p.activation = activation;
             p.residual = skip ? skip->ptr<float>(n) : nullptr;
-            setOutputPlanes(p, H, W, g.wp);
+            setOutputPlanes(p, H, W, g.paddedWidth);
             const int tiles = int(g.outStride / int16Kernel.tileSize);
             parallel_for_(Range(0, tiles), [&](const Range& r) { int16Kernel.run3(p, r.start, r.end); },
                           std::min(double(tiles), 8.0 * std::max(1, getNumThreads())));
@@ -401,7 +401,7 @@ public:
         const WinogradGeometry g = winogradGeometry(H, W);
         float* padded = internals[0].ptr<float>();
         float* outRows = internals[1].ptr<float>();
-        const int rowChunks = (g.th + g.rowsPerChunk - 1) / g.rowsPerChunk, colChunks = g.twp / g.cw;
+        const int rowChunks = (g.tileRows + g.rowsPerChunk - 1) / g.rowsPerChunk, colChunks = g.tilesPerRow / g.tileCols;
         const int chunks = rowChunks * colChunks;
         for (int n = 0; n < src.size[0]; n++)
         {
@@ -442,15 +442,15 @@ public:
                     w.cin = cin;
                     w.cout = cout;
                     w.ty0 = (k / colChunks) * g.rowsPerChunk;
-                    w.rows = std::min(g.rowsPerChunk, g.th - w.ty0);
-                    w.tx0 = (k % colChunks) * g.cw;
-                    w.cw = g.cw;
+                    w.rows = std::min(g.rowsPerChunk, g.tileRows - w.ty0);
+                    w.tx0 = (k % colChunks) * g.tileCols;
+                    w.tileCols = g.tileCols;
                     w.positions = g.positions;
                     const size_t need = size_t(N * N) * (cin + cout) * g.positions;
                     if (buf.size() < need)
                         buf.assign(need, 0.f);
                     w.V = buf.data();
-                    w.M = buf.data() + size_t(N * N) * cin * g.positions;
+                    w.products = buf.data() + size_t(N * N) * cin * g.positions;
                     w.bias = bias.data();
                     w.activation = activation;
                     w.out = outRows;
@@ -459,7 +459,7 @@ public:
                     w.outPhaseOffset = g.outPhaseOffset;
                     // Positions past this chunk's tiles are never read back, but stay zero so
                     // that the GEMMs never meet stale denormals or NaNs.
-                    const size_t used = size_t(w.rows) * g.cw;
+                    const size_t used = size_t(w.rows) * g.tileCols;
                     for (size_t i = 0; i < size_t(N * N) * cin; i++)
                         std::fill(w.V + i * g.positions + used, w.V + (i + 1) * g.positions, 0.f);
                     kernel.winogradInput(w);
@@ -471,7 +471,7 @@ public:
                     {
                         p.input = w.V + size_t(xi) * cin * g.positions;
                         p.weights = wgWeights.data() + size_t(xi) * blocks * cin * kernel.mr;
-                        p.output = w.M + size_t(xi) * cout * g.positions;
+                        p.output = w.products + size_t(xi) * cout * g.positions;
                         kernel.run1(p, 0, int(g.positions / kernel.tileSize));
                     }
                     kernel.winogradOutput(w);
@@ -525,13 +525,13 @@ public:
         return p;
     }
 
-    // The taps of a stride-1 3x3 convolution with dilation d on padded rows of wp: one constant
-    // offset each (fast_convolution.simd.hpp, "the trick").
-    static void setTapOffsets(int* offsets, int wp, int d)
+    // The taps of a stride-1 3x3 convolution with dilation d on padded rows of paddedWidth: one
+    // constant offset each (fast_convolution.simd.hpp, "the trick").
+    static void setTapOffsets(int* offsets, int paddedWidth, int d)
     {
         for (int ky = 0; ky < 3; ky++)
             for (int kx = 0; kx < 3; kx++)
-                offsets[ky * 3 + kx] = (ky * wp + kx) * d;
+                offsets[ky * 3 + kx] = (ky * paddedWidth + kx) * d;
     }
 
     // The kernel (Problem or Int16Problem) writes rows x width output planes (and adds the
@@ -562,15 +562,15 @@ public:
 private:
     struct Geometry
     {
-        int wp;              // padded row length, W + 2d
-        size_t outStride;    // H * wp positions, rounded up to whole tiles (the tiles the kernel runs)
+        int paddedWidth;     // padded row length, W + 2d
+        size_t outStride;    // H * paddedWidth positions, rounded up to whole tiles (the tiles the kernel runs)
         size_t planeStride;  // padded plane, plus what the last tile's loads read beyond it
     };
 
     struct WinogradGeometry
     {
-        int th, twp;                     // tile rows, tiles per row (a multiple of the vector)
-        int rowsPerChunk, cw;            // a chunk: tile rows x tile columns
+        int tileRows, tilesPerRow;       // tiles per row rounded up to whole vectors or kernel tiles
+        int rowsPerChunk, tileCols;      // a chunk: tile rows x tile columns
         size_t rowLen, phaseOffset, planeStride;      // padded input
         size_t positions;                             // per channel in a chunk, whole kernel tiles
         size_t outRowLen, outPhaseOffset, outPlaneStride;
@@ -578,18 +578,18 @@ private:
 
     struct Stride2Geometry
     {
-        int wp;              // phase row length, Wo + 1
+        int phaseWidth;      // phase row length, Wo + 1
         size_t phaseStride;  // one phase plane, (Ho + 1) rows, plus what the last tile's loads read beyond it
-        size_t outStride;    // Ho * wp positions, rounded up to whole tiles (the tiles the kernel runs)
+        size_t outStride;    // Ho * phaseWidth positions, rounded up to whole tiles (the tiles the kernel runs)
     };
 
     Stride2Geometry stride2Geometry(int H, int W) const
     {
         Stride2Geometry g;
         const int Ho = (H + 1) / 2, Wo = (W + 1) / 2;
-        g.wp = Wo + 1;
-        g.outStride = roundUp(size_t(Ho) * g.wp, size_t(kernel.tileSize));
-        g.phaseStride = roundUp(size_t(Ho + 1) * g.wp + kernel.tileSize + 2, 16);
+        g.phaseWidth = Wo + 1;
+        g.outStride = roundUp(size_t(Ho) * g.phaseWidth, size_t(kernel.tileSize));
+        g.phaseStride = roundUp(size_t(Ho + 1) * g.phaseWidth + kernel.tileSize + 2, 16);
         return g;
     }
 
@@ -597,23 +597,23 @@ private:
     {
         WinogradGeometry g;
         const int m = fast_convolution::kWinogradM;
-        g.th = (H + m - 1) / m;
+        g.tileRows = (H + m - 1) / m;
         const int tw = (W + m - 1) / m;
         // Tiles per row in whole kernel tiles when a row holds more than one (the GEMM's positions
         // are whole kernel tiles anyway), else in whole vectors.
-        g.twp = int(roundUp(size_t(tw), size_t(tw > kernel.tileSize ? kernel.tileSize : kernel.vec)));
-        g.phaseOffset = roundUp(size_t(g.twp) + 1, 16);  // loads reach P_r[twp]
+        g.tilesPerRow = int(roundUp(size_t(tw), size_t(tw > kernel.tileSize ? kernel.tileSize : kernel.vec)));
+        g.phaseOffset = roundUp(size_t(g.tilesPerRow) + 1, 16);  // loads reach P_r[tilesPerRow]
         g.rowLen = size_t(m) * g.phaseOffset;
-        g.planeStride = size_t(m * g.th + 2) * g.rowLen;
+        g.planeStride = size_t(m * g.tileRows + 2) * g.rowLen;
         // One kernel tile of positions (48 on AVX-512) a chunk where the row allows, else whole
         // rows up to about that.
         const int target = kernel.tileSize;
-        g.cw = g.twp >= target && g.twp % target == 0 ? target : g.twp;
-        g.rowsPerChunk = g.cw == g.twp ? std::max(1, target / g.twp) : 1;
-        g.positions = roundUp(size_t(g.rowsPerChunk) * g.cw, size_t(kernel.tileSize));
-        g.outPhaseOffset = size_t(g.twp);
-        g.outRowLen = size_t(m) * g.twp;
-        g.outPlaneStride = size_t(m * g.th) * g.outRowLen;
+        g.tileCols = g.tilesPerRow >= target && g.tilesPerRow % target == 0 ? target : g.tilesPerRow;
+        g.rowsPerChunk = g.tileCols == g.tilesPerRow ? std::max(1, target / g.tilesPerRow) : 1;
+        g.positions = roundUp(size_t(g.rowsPerChunk) * g.tileCols, size_t(kernel.tileSize));
+        g.outPhaseOffset = size_t(g.tilesPerRow);
+        g.outRowLen = size_t(m) * g.tilesPerRow;
+        g.outPlaneStride = size_t(m * g.tileRows) * g.outRowLen;
         return g;
     }
 
@@ -621,9 +621,9 @@ private:
     {
         Geometry g;
         const int d = dilation;
-        g.wp = W + 2 * d;
-        g.outStride = roundUp(size_t(H) * g.wp, size_t(tileSize));
-        g.planeStride = roundUp(size_t(H + 2 * d) * g.wp + tileSize + 2 * d, 16);
+        g.paddedWidth = W + 2 * d;
+        g.outStride = roundUp(size_t(H) * g.paddedWidth, size_t(tileSize));
+        g.planeStride = roundUp(size_t(H + 2 * d) * g.paddedWidth + tileSize + 2 * d, 16);
         return g;
     }
 
@@ -633,7 +633,7 @@ private:
     std::vector<float> packed, bias, wgWeights, zeros;
     // PRECISION_INT16 (3x3 only): the kernel, s16 weights 2 to a word, their per-channel scales,
     // and the per-forward scales (the input's folded in).
-    bool int16 = false;
+    bool runsInt16 = false;
     int pairs = 0;
     fast_convolution::Int16Kernel int16Kernel = {"none", 0, 0, nullptr, nullptr, nullptr};
     std::vector<int32_t> packed16;
