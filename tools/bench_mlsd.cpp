@@ -92,8 +92,8 @@ struct Loaded
 {
     explicit Loaded(int model, bool stock = false)
     {
-        const std::string kernel = stock ? std::string() : cv::mlsd::detail::fastConvolutionKernelFor(cv::mlsd::LineSegmentDetector::Params());
-        net = cv::mlsd::detail::loadModel(modelPath(model), info, kernel);
+        const cv::mlsd::detail::FastConvolutionSettings fast = stock ? cv::mlsd::detail::FastConvolutionSettings() : cv::mlsd::detail::fastConvolutionSettingsFor(cv::mlsd::LineSegmentDetector::Params());
+        net = cv::mlsd::detail::loadModel(modelPath(model), info, fast);
         cv::mlsd::detail::makeInputBlob(image(), info.inputSize, info.inputChannels, blob);
     }
     cv::Mat forward()

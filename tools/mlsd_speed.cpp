@@ -217,8 +217,8 @@ int main(int argc, char** argv)
         std::printf("peak_gflops %d %.1f\n", threads, fmaPeakGflops(threads));
         cv::mlsd::LineSegmentDetector::Params params;
         params.precision = precision;
-        const std::string kernel = cv::mlsd::detail::fastConvolutionKernelFor(params);
-        cv::mlsd::detail::checkPrecision(params, kernel);
+        const cv::mlsd::detail::FastConvolutionSettings fast = cv::mlsd::detail::fastConvolutionSettingsFor(params);
+        const std::string kernel = fast.kernelName();
         std::printf("kernel %s\n", kernel.empty() ? "none" : kernel.c_str());
         std::printf("precision %s\n", precision == cv::mlsd::LineSegmentDetector::PRECISION_INT16 ? "int16" : "fp32");
         for (const char* key : {"320x320_tiny", "320x320_large", "512x512_tiny", "512x512_large"})
@@ -231,7 +231,7 @@ int main(int argc, char** argv)
             cv::mlsd::detail::ModelInfo info;
             // The network as detect() runs it (fast convolution layers where the CPU allows),
             // and with cv::dnn's own layers only, timed alternately.
-            cv::dnn::Net net = cv::mlsd::detail::loadModel(path, info, kernel, precision);
+            cv::dnn::Net net = cv::mlsd::detail::loadModel(path, info, fast);
             cv::dnn::Net stock = cv::mlsd::detail::loadModel(path, info);
             cv::Mat blob, maps;
             const double preMs = medianMs(runs, [&] { cv::mlsd::detail::makeInputBlob(img, info.inputSize, info.inputChannels, blob); });

@@ -143,7 +143,7 @@ public:
     LineSegmentDetectorImpl(const String& model, const Params& p)
     {
         detail::checkDetectorParams(p);
-        // Kept: a change of backend, target or fast convolution kernel re-imports the graph.
+        // Kept: a change of the fast convolution settings (fastConvolutionSettingsFor) re-imports the graph.
         modelBytes = detail::readModelFile(model);
         modelName = "model '" + model + "'";
         applyParams(p);
@@ -232,14 +232,12 @@ public:
 private:
     void applyParams(const Params& p)
     {
-        // Throws for a kernel this CPU lacks, before anything changes.
-        const std::string kernel = detail::fastConvolutionKernelFor(p);
-        detail::checkPrecision(p, kernel);
-        if (!configured || kernel != routed || p.precision != routedPrecision)
+        // Throws for a kernel or precision this CPU lacks, before anything changes.
+        const detail::FastConvolutionSettings settings = detail::fastConvolutionSettingsFor(p);
+        if (!configured || settings != fastConvolution)
         {
-            net = detail::loadModelFromBuffer(modelBytes, modelName, info, kernel, p.precision);
-            routed = kernel;
-            routedPrecision = p.precision;
+            net = detail::loadModelFromBuffer(modelBytes, modelName, info, settings);
+            fastConvolution = settings;
             configured = false;
         }
         if (p.backend != params.backend || !configured)
@@ -279,8 +277,7 @@ private:
     detail::ModelInfo info;
     Params params;
     bool configured = false;
-    std::string routed;  // the fast convolution kernel the net runs, "" for cv::dnn's layers
-    int routedPrecision = PRECISION_FP32;
+    detail::FastConvolutionSettings fastConvolution;  // what the net's fast convolution layers run
     std::vector<uchar> modelBytes;
     std::string modelName;
     Mat blob;

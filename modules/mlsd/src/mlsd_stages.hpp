@@ -2,8 +2,8 @@
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 
 // The stages behind cv::mlsd::LineSegmentDetector, one file each (exported for the module's own
-// tests, benchmarks and fuzz targets; not public API). This header speaks of bytes, ModelInfo and
-// cv::dnn::Net only; the ONNX side is graph/graph_rewrites.hpp.
+// tests, benchmarks and fuzz targets; not public API). This header speaks of bytes, ModelInfo,
+// FastConvolutionSettings and cv::dnn::Net only; the ONNX side is graph/graph_rewrites.hpp.
 //   model_loading.cpp            ONNX file -> rewritten graph -> cv::dnn::Net
 //   graph/importer_rewrites.cpp  the in-memory rewrites that OpenCV 4.6's importer needs
 //   graph/speed_rewrites.cpp     the rewrites that make the network faster
@@ -39,17 +39,55 @@ struct ModelInfo
     std::string outputName;  //!< graph output holding the 16 maps, [1,16,H/2,W/2]
 };
 
-//! Reads, parses, rewrites and imports @p path into a ready cv::dnn::Net; with a
-//! @p fastConvolutionKernel name (fastConvolutionKernels(), or "auto"), the dense stride-1 3x3
-//! and 1x1 convolutions go to the module's fast convolution layer
-//! (layers/fast_convolution_layer.cpp) running that kernel; empty: cv::dnn's own layers.
-//! @p precision (LineSegmentDetector::Precision) goes to the routed 3x3 layers.
-CV_EXPORTS dnn::Net loadModel(const std::string& path, ModelInfo& info, const std::string& fastConvolutionKernel = std::string(),
-                              int precision = 0);
+namespace fast_convolution { struct Kernel; }
+
+//! How one net runs its fast convolution layers (layers/fast_convolution_layer.cpp): Params'
+//! fastConvolution, fastConvolutionKernel, backend, target and precision, resolved once by
+//! fastConvolutionSettingsFor() and handed by the loader to the layers of the net it imports.
+struct CV_EXPORTS FastConvolutionSettings
+{
+    //! The kernel, an entry of the build's kernel list (lives as long as the program); null:
+    //! cv::dnn's own layers, nothing routed.
+    const fast_convolution::Kernel* kernel = nullptr;
+    //! LineSegmentDetector::Precision: PRECISION_INT16 runs the stride-1 3x3 layers on 16-bit
+    //! integers (needs a kernel and int16Available()); the other layers stay FP32.
+    int precision = LineSegmentDetector::PRECISION_FP32;
+
+    //! The kernel's name as fastConvolutionKernels() lists it, "" for cv::dnn's own layers.
+    std::string kernelName() const;
+    bool operator==(const FastConvolutionSettings& o) const { return kernel == o.kernel && precision == o.precision; }
+    bool operator!=(const FastConvolutionSettings& o) const { return !(*this == o); }
+};
+
+//! layers/fast_convolution_kernels.cpp: the settings the detector runs with @p p. The kernel is
+//! Params::fastConvolutionKernel ("auto" or "": the best vector kernel; other names
+//! case-insensitive), or none (cv::dnn's own layers) with fastConvolution off, another backend or
+//! target, or "auto" where only the scalar reference runs. Throws cv::Exception: StsNotImplemented
+//! (listing what there is) for a kernel this build or CPU does not have, StsOutOfRange for an
+//! unknown precision, StsNotImplemented for PRECISION_INT16 without a kernel or without
+//! int16Available().
+CV_EXPORTS FastConvolutionSettings fastConvolutionSettingsFor(const LineSegmentDetector::Params& p);
+
+//! Reads, parses, rewrites and imports @p path into a ready cv::dnn::Net. With a kernel in
+//! @p fastConvolution, the dense stride-1 3x3 and 1x1 convolutions and the stride-2 stem go to the
+//! module's fast convolution layer, configured for that kernel and precision (see
+//! configureFastConvolutions()); without one, everything runs in cv::dnn's own layers.
+CV_EXPORTS dnn::Net loadModel(const std::string& path, ModelInfo& info,
+                              const FastConvolutionSettings& fastConvolution = FastConvolutionSettings());
 
 //! Same, from bytes already in memory; @p modelName names them in error messages.
 CV_EXPORTS dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string& modelName, ModelInfo& info,
-                                        const std::string& fastConvolutionKernel = std::string(), int precision = 0);
+                                        const FastConvolutionSettings& fastConvolution = FastConvolutionSettings());
+
+//! layers/fast_convolution_layer.cpp: hands @p settings to every fast convolution layer of @p net,
+//! each of which packs its weights for that kernel and precision; returns how many. The loader
+//! calls it right after cv::dnn imports the routed graph; whoever imports one itself (the tests)
+//! must call it before the net's first forward, which a layer never configured refuses with
+//! cv::Exception (StsError), as a layer that has run refuses new settings (cv::dnn sized its
+//! buffers for the old kernel). The settings reach this net's layers only: each imported net has
+//! layer objects of its own. Throws cv::Exception (StsBadArg) when @p net has such layers and
+//! @p settings no kernel.
+CV_EXPORTS int configureFastConvolutions(dnn::Net& net, const FastConvolutionSettings& settings);
 
 //! The bytes of a model file, with the loader's checks (exists, not empty, plausible size).
 CV_EXPORTS std::vector<uchar> readModelFile(const std::string& path);
@@ -57,21 +95,6 @@ CV_EXPORTS std::vector<uchar> readModelFile(const std::string& path);
 //! layers/fast_convolution_kernels.cpp: the fast convolution kernels this build has and this CPU
 //! runs, best first, "scalar" (the plain C++ reference) last.
 CV_EXPORTS std::vector<std::string> fastConvolutionKernels();
-
-//! @p kernel resolved: "auto" (or "") is the best vector kernel here, "" where there is none;
-//! another name is returned as this build spells it. Throws cv::Exception (StsNotImplemented)
-//! for a kernel this build or CPU does not have.
-CV_EXPORTS std::string resolveFastConvolutionKernel(const std::string& kernel);
-
-//! The kernel the detector runs with @p p: Params::fastConvolutionKernel resolved ("auto": the
-//! best vector kernel), or "" for cv::dnn's own layers (fastConvolution off, another backend or
-//! target, no vector kernel here). Throws cv::Exception (StsNotImplemented) for a kernel this
-//! build or CPU does not have.
-CV_EXPORTS std::string fastConvolutionKernelFor(const LineSegmentDetector::Params& p);
-
-//! Throws (StsOutOfRange for an unknown value, StsNotImplemented where it cannot run) unless
-//! @p p.precision can run with @p kernel, the one fastConvolutionKernelFor(p) resolved.
-CV_EXPORTS void checkPrecision(const LineSegmentDetector::Params& p, const std::string& kernel);
 
 //! Whether this build and CPU run PRECISION_INT16 (AVX-512 VNNI).
 CV_EXPORTS bool int16Available();

@@ -3,7 +3,8 @@
 
 // Model loading: file -> onnx::ModelProto -> the importer rewrites (graph/importer_rewrites.cpp)
 // -> the speed rewrites (graph/speed_rewrites.cpp) -> serialised bytes ->
-// cv::dnn::readNetFromONNX(buffer). The model file is never modified.
+// cv::dnn::readNetFromONNX(buffer) -> the fast convolution layers of that net given their kernel
+// and precision (configureFastConvolutions). The model file is never modified.
 
 #include "precomp.hpp"
 #include "graph/graph_rewrites.hpp"
@@ -41,7 +42,7 @@ std::vector<uchar> readModelFile(const std::string& path)
 }
 
 dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string& modelName, ModelInfo& info,
-                             const std::string& fastConvolutionKernel, int precision)
+                             const FastConvolutionSettings& fastConvolution)
 {
     CV_TRACE_FUNCTION();
     if (bytes.empty())
@@ -58,8 +59,8 @@ dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string&
 
     info = normalizeGraph(model, modelName);
     padIntoConvolution(*model.mutable_graph(), modelName);
-    if (!fastConvolutionKernel.empty())
-        routeFastConvolutions(model, fastConvolutionKernel, precision);
+    if (fastConvolution.kernel)
+        routeFastConvolutions(model);
 
     std::string normalised;
     if (!model.SerializeToString(&normalised))
@@ -77,6 +78,8 @@ dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string&
     }
     if (net.empty())
         CV_Error(Error::StsBadArg, "mlsd: " + modelName + ": OpenCV's ONNX importer returned an empty network");
+    // Before the shape check below: a layer's buffers depend on its kernel.
+    configureFastConvolutions(net, fastConvolution);
 
     // The output must be the 16 maps at half the input size; checked by cv::dnn's own shape
     // inference, which costs no forward pass.
@@ -107,12 +110,12 @@ dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string&
     return net;
 }
 
-dnn::Net loadModel(const std::string& path, ModelInfo& info, const std::string& fastConvolutionKernel, int precision)
+dnn::Net loadModel(const std::string& path, ModelInfo& info, const FastConvolutionSettings& fastConvolution)
 {
     CV_TRACE_FUNCTION();
     if (path.empty())
         CV_Error(Error::StsBadArg, "mlsd: the model path is empty");
-    return loadModelFromBuffer(readModelFile(path), "model '" + path + "'", info, fastConvolutionKernel, precision);
+    return loadModelFromBuffer(readModelFile(path), "model '" + path + "'", info, fastConvolution);
 }
 
 }}} // namespace cv::mlsd::detail

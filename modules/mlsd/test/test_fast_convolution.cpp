@@ -62,10 +62,23 @@ onnx::ModelProto convModel(const ConvCase& c, int stride = 1, int group = 1)
     return m;
 }
 
-Mat forward(const onnx::ModelProto& m, const Mat& input, std::vector<std::string>* types = nullptr)
+// The fast convolution settings of the detector with Params::fastConvolutionKernel @p kernel.
+cv::mlsd::detail::FastConvolutionSettings settingsFor(const std::string& kernel,
+                                                      int precision = cv::mlsd::LineSegmentDetector::PRECISION_FP32)
+{
+    cv::mlsd::LineSegmentDetector::Params p;
+    p.fastConvolutionKernel = kernel;
+    p.precision = precision;
+    return cv::mlsd::detail::fastConvolutionSettingsFor(p);
+}
+
+// @p m imported, its fast convolution layers (if routed) given @p settings as the loader does.
+Mat forward(const onnx::ModelProto& m, const Mat& input, std::vector<std::string>* types = nullptr,
+            const cv::mlsd::detail::FastConvolutionSettings& settings = cv::mlsd::detail::FastConvolutionSettings())
 {
     const std::string bytes = onnx_builder::serialize(m);
     dnn::Net net = dnn::readNetFromONNX(bytes.data(), bytes.size());
+    cv::mlsd::detail::configureFastConvolutions(net, settings);
     net.setInput(input);
     Mat out = net.forward().clone();
     if (types)
@@ -103,9 +116,9 @@ TEST_P(Mlsd_FastConvolution, every_kernel_matches_the_scalar_one_and_cv_dnn)
     {
         SCOPED_TRACE("kernel " + kernel);
         onnx::ModelProto routed = stock;
-        ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(routed, kernel), 1);
+        ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(routed), 1);
         std::vector<std::string> types;
-        const Mat got = forward(routed, input, &types);
+        const Mat got = forward(routed, input, &types, settingsFor(kernel));
         // Routed: one MlsdFastConvolution layer with the activation folded in, nothing else.
         EXPECT_EQ(std::count(types.begin(), types.end(), "MlsdFastConvolution"), 1);
         EXPECT_EQ(std::count(types.begin(), types.end(), "ReLU") + std::count(types.begin(), types.end(), "ReLU6"), 0);
@@ -148,8 +161,8 @@ TEST_P(Mlsd_FastConvolution, int16_matches_its_quantisation_and_cv_dnn)
     const onnx::ModelProto stock = convModel(c);
     const Mat ref = forward(stock, input);
     onnx::ModelProto routed = stock;
-    ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(routed, "auto", cv::mlsd::LineSegmentDetector::PRECISION_INT16), 1);
-    const Mat got = forward(routed, input);
+    ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(routed), 1);
+    const Mat got = forward(routed, input, nullptr, settingsFor("auto", cv::mlsd::LineSegmentDetector::PRECISION_INT16));
     ASSERT_EQ(got.size, ref.size);
 
     const double maxRef = cv::norm(ref, NORM_INF);
@@ -273,9 +286,9 @@ TEST(Mlsd_FastConvolution, stride2_stem_matches_cv_dnn_with_every_kernel)
         {
             SCOPED_TRACE("kernel " + kernel + ", " + std::to_string(size.width) + "x" + std::to_string(size.height));
             onnx::ModelProto routed = m;
-            ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(routed, kernel), 1);
+            ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(routed), 1);
             std::vector<std::string> types;
-            const Mat got = forward(routed, input, &types);
+            const Mat got = forward(routed, input, &types, settingsFor(kernel));
             EXPECT_EQ(std::count(types.begin(), types.end(), "MlsdFastConvolution"), 1);
             ASSERT_EQ(got.size, ref.size);
             EXPECT_LE(cv::norm(ref, got, NORM_INF), 2e-5 * std::max(1.0, cv::norm(ref, NORM_INF)));
@@ -295,6 +308,53 @@ TEST(Mlsd_FastConvolution, leaves_other_convolutions_alone)
     EXPECT_EQ(cv::mlsd::detail::routeFastConvolutions(k5), 0);
 }
 
+// The graph names no kernel: a routed graph imported without configureFastConvolutions() has
+// layers that refuse to run, with an exception rather than a crash.
+TEST(Mlsd_FastConvolution, a_net_never_configured_refuses_to_run)
+{
+    onnx::ModelProto routed = convModel(ConvCase{16, 16, 8, 8, 3, 1, "Relu"});
+    ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(routed), 1);
+    const std::string bytes = onnx_builder::serialize(routed);
+    dnn::Net net = dnn::readNetFromONNX(bytes.data(), bytes.size());
+    net.setInput(Mat(std::vector<int>{1, 16, 8, 8}, CV_32F, Scalar(1)));
+    try
+    {
+        net.forward();
+        ADD_FAILURE() << "a fast convolution layer ran without a kernel";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(e.err.find("has no kernel"), std::string::npos) << e.err;
+    }
+    // Settings without a kernel are refused too.
+    EXPECT_THROW(cv::mlsd::detail::configureFastConvolutions(net, cv::mlsd::detail::FastConvolutionSettings()), cv::Exception);
+}
+
+// Settings go to one net's layers: configuring a second net from the same graph with another
+// kernel leaves the first one's as they were.
+TEST(Mlsd_FastConvolution, settings_stay_with_their_net)
+{
+    const std::vector<std::string> names = kernels();
+    if (names.size() < 2)
+        MLSD_SKIP("one kernel only (the scalar reference) in this build and CPU");
+    onnx::ModelProto routed = convModel(ConvCase{32, 32, 20, 20, 3, 1, "Relu"});
+    ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(routed), 1);
+    const std::string bytes = onnx_builder::serialize(routed);
+    Mat input(std::vector<int>{1, 32, 20, 20}, CV_32F);
+    RNG rng(4321);  // its own: the cases after this one draw from theRNG() as they did before it
+    rng.fill(input, RNG::UNIFORM, -3.f, 3.f);
+    dnn::Net scalar = dnn::readNetFromONNX(bytes.data(), bytes.size());
+    ASSERT_EQ(cv::mlsd::detail::configureFastConvolutions(scalar, settingsFor("scalar")), 1);
+    scalar.setInput(input);
+    const Mat before = scalar.forward().clone();
+    dnn::Net best = dnn::readNetFromONNX(bytes.data(), bytes.size());
+    ASSERT_EQ(cv::mlsd::detail::configureFastConvolutions(best, settingsFor(names[0])), 1);
+    best.setInput(input);
+    best.forward();
+    scalar.setInput(input);
+    EXPECT_EQ(cv::norm(before, scalar.forward(), NORM_INF), 0.0) << "the scalar net changed when another net was configured";
+}
+
 TEST(Mlsd_FastConvolution, kernels_are_listed_best_first_and_chosen_by_name)
 {
     const std::vector<std::string> names = kernels();
@@ -305,14 +365,14 @@ TEST(Mlsd_FastConvolution, kernels_are_listed_best_first_and_chosen_by_name)
             EXPECT_NE(names[i], names[j]);
     cv::mlsd::LineSegmentDetector::Params p;
     // "auto": the best vector kernel, or cv::dnn's layers ("") where there is none.
-    EXPECT_EQ(cv::mlsd::detail::fastConvolutionKernelFor(p), names.size() > 1 ? names[0] : std::string());
+    EXPECT_EQ(cv::mlsd::detail::fastConvolutionSettingsFor(p).kernelName(), names.size() > 1 ? names[0] : std::string());
     p.fastConvolutionKernel = "ScAlAr";  // names are case-insensitive
-    EXPECT_EQ(cv::mlsd::detail::fastConvolutionKernelFor(p), "scalar");
+    EXPECT_EQ(cv::mlsd::detail::fastConvolutionSettingsFor(p).kernelName(), "scalar");
     p.fastConvolution = false;  // off: the kernel does not matter
-    EXPECT_EQ(cv::mlsd::detail::fastConvolutionKernelFor(p), "");
+    EXPECT_EQ(cv::mlsd::detail::fastConvolutionSettingsFor(p).kernelName(), "");
     p.fastConvolution = true;
     p.target = dnn::DNN_TARGET_OPENCL;  // only the CPU target runs the layer
-    EXPECT_EQ(cv::mlsd::detail::fastConvolutionKernelFor(p), "");
+    EXPECT_EQ(cv::mlsd::detail::fastConvolutionSettingsFor(p).kernelName(), "");
 }
 
 TEST(Mlsd_FastConvolution, a_kernel_this_cpu_lacks_is_refused_with_the_list)
@@ -321,7 +381,7 @@ TEST(Mlsd_FastConvolution, a_kernel_this_cpu_lacks_is_refused_with_the_list)
     p.fastConvolutionKernel = "AVX9000";
     try
     {
-        cv::mlsd::detail::fastConvolutionKernelFor(p);
+        cv::mlsd::detail::fastConvolutionSettingsFor(p);
         ADD_FAILURE() << "unknown kernel accepted";
     }
     catch (const cv::Exception& e)
@@ -330,8 +390,6 @@ TEST(Mlsd_FastConvolution, a_kernel_this_cpu_lacks_is_refused_with_the_list)
         EXPECT_NE(e.err.find("'AVX9000' is not available"), std::string::npos) << e.err;
         EXPECT_NE(e.err.find("scalar"), std::string::npos) << e.err;
     }
-    onnx::ModelProto m = convModel(ConvCase{16, 16, 8, 8, 3, 1, ""});
-    EXPECT_THROW(cv::mlsd::detail::routeFastConvolutions(m, "AVX9000"), cv::Exception);
     // The detector refuses it at creation and in setParams, and keeps working after the refusal.
     EXPECT_THROW(cv::mlsd::createLineSegmentDetector(findModel("mlsd_320x320_tiny.onnx"), p), cv::Exception);
     Ptr<cv::mlsd::LineSegmentDetector> det = cv::mlsd::createLineSegmentDetector(findModel("mlsd_320x320_tiny.onnx"));

@@ -176,7 +176,7 @@ TEST(Mlsd_Detector, decode_segments_with_the_image_matches_detect)
 {
     Mat img = imread(findDataFile("images/home.jpg"), IMREAD_COLOR);
     cv::mlsd::detail::ModelInfo info;
-    dnn::Net net = cv::mlsd::detail::loadModel(tinyModel(), info, "auto");
+    dnn::Net net = cv::mlsd::detail::loadModel(tinyModel(), info, cv::mlsd::detail::fastConvolutionSettingsFor(Params()));
     Mat blob;
     cv::mlsd::detail::makeInputBlob(img, info.inputSize, info.inputChannels, blob);
     net.setInput(blob);

@@ -26,12 +26,12 @@ CV_EXPORTS ModelInfo normalizeGraph(onnx::ModelProto& model, const std::string& 
 //! stride-2 Conv) -> the Conv's auto_pad = SAME_UPPER; returns how many Pad nodes went.
 CV_EXPORTS int padIntoConvolution(onnx::GraphProto& graph, const std::string& modelName);
 
-//! graph/speed_rewrites.cpp: renames the dense stride-1 3x3 and 1x1 Conv nodes (with a following
-//! Relu / Clip(0, 6) and a residual Add) to the fast convolution layer's op type, registering the
-//! layer with the kernel @p kernel ("auto": the best vector kernel here; or a name from
-//! fastConvolutionKernels()); returns how many. "auto" does nothing (0) where no vector kernel
-//! runs; a kernel this build or CPU does not have throws cv::Exception (StsNotImplemented).
-CV_EXPORTS int routeFastConvolutions(onnx::ModelProto& model, const std::string& kernel = "auto", int precision = 0);
+//! graph/speed_rewrites.cpp: renames the dense stride-1 3x3 and 1x1 Conv nodes and the stride-2
+//! SAME_UPPER stem (with a following Relu / Clip(0, 6) and a residual Add) to the fast convolution
+//! layer's op type, with their geometry as attributes, and registers the layer; returns how many.
+//! The graph names no kernel or precision: the net imported from it runs only once
+//! configureFastConvolutions() (mlsd_stages.hpp) has given its layers those, as the loader does.
+CV_EXPORTS int routeFastConvolutions(onnx::ModelProto& model);
 
 }}} // namespace cv::mlsd::detail
 

@@ -42,15 +42,6 @@ onnx::AttributeProto intAttr(const char* name, int64_t v)
     return a;
 }
 
-onnx::AttributeProto stringAttr(const char* name, const std::string& v)
-{
-    onnx::AttributeProto a;
-    a.set_name(name);
-    a.set_type(onnx::AttributeProto::STRING);
-    a.set_s(v);
-    return a;
-}
-
 int64_t elementCount(const onnx::TensorProto& t, const std::string& modelName)
 {
     int64_t n = 1;

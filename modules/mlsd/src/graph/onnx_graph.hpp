@@ -29,8 +29,6 @@ const onnx::AttributeProto* findAttr(const onnx::NodeProto& node, const char* na
 std::vector<int64_t> intsAttr(const onnx::NodeProto& node, const char* name, std::vector<int64_t> def);
 //! A new INT attribute.
 onnx::AttributeProto intAttr(const char* name, int64_t v);
-//! A new STRING attribute.
-onnx::AttributeProto stringAttr(const char* name, const std::string& v);
 
 //! Number of elements a tensor declares; fails on negative or huge shapes.
 int64_t elementCount(const onnx::TensorProto& t, const std::string& modelName);

@@ -9,10 +9,11 @@
 //     only to pad it.
 //  2. routeFastConvolutions: dense stride-1 3x3 and 1x1 convolutions and the stride-2 3x3 stem
 //     go to the module's fast convolution layer (layers/fast_convolution_layer.cpp), with a
-//     following Relu / Clip(0, 6) and a residual Add fused into them; with PRECISION_INT16 the
-//     stride-1 3x3 ones run on 16-bit integers. Every such layer is routed on every version, also
-//     the few shapes where a newer cv::dnn's own Winograd is as fast layer by layer: one engine
-//     for the whole network is no slower and gives the same lines everywhere.
+//     following Relu / Clip(0, 6) and a residual Add fused into them. The nodes carry their
+//     geometry only; the kernel and precision are handed to the imported net's layer objects
+//     (configureFastConvolutions, mlsd_stages.hpp). Every such layer is routed on every version,
+//     also the few shapes where a newer cv::dnn's own Winograd is as fast layer by layer: one
+//     engine for the whole network is no slower and gives the same lines everywhere.
 
 #include "../precomp.hpp"
 #include "graph_rewrites.hpp"
@@ -87,12 +88,9 @@ int padIntoConvolution(onnx::GraphProto& graph, const std::string& modelName)
     return merged;
 }
 
-int routeFastConvolutions(onnx::ModelProto& model, const std::string& kernel, int precision)
+int routeFastConvolutions(onnx::ModelProto& model)
 {
     CV_TRACE_FUNCTION();
-    const std::string name = resolveFastConvolutionKernel(kernel);  // throws for a kernel not here
-    if (name.empty())
-        return 0;
     // A graph holding the op type is importable only once the layer is registered.
     registerFastConvolutionLayer();
 
@@ -156,11 +154,8 @@ int routeFastConvolutions(onnx::ModelProto& model, const std::string& kernel, in
         n.clear_attribute();
         *n.add_attribute() = intAttr("mlsd_dilation", d);
         *n.add_attribute() = intAttr("mlsd_activation", act);
-        *n.add_attribute() = stringAttr("mlsd_kernel", name);
         if (stem)
             *n.add_attribute() = intAttr("mlsd_stride", 2);
-        else if (k3 && precision != LineSegmentDetector::PRECISION_FP32)
-            *n.add_attribute() = intAttr("mlsd_precision", precision);
         routed++;
     }
     deleteNodes(graph, dropped);

@@ -3,7 +3,11 @@
 
 // The fast convolution layer's interface inside the module: the op type and attributes the graph
 // rewrite (graph/speed_rewrites.cpp) gives the nodes it runs, and what the layer
-// (fast_convolution_layer.cpp) hands to its kernels: plain pointers and sizes. The kernels are
+// (fast_convolution_layer.cpp) hands to its kernels: plain pointers and sizes. The graph carries
+// only each node's geometry; which kernel and precision the layers run is no attribute but
+// FastConvolutionSettings (mlsd_stages.hpp), which the loader hands to the layer objects of the net
+// it imported (configureFastConvolutions), so that a name is resolved once, and two nets loaded
+// with different settings never share them. The kernels are
 // the universal-intrinsics ones (fast_convolution.simd.hpp, one build per instruction set) and
 // the plain C++ reference (fast_convolution_scalar.cpp); fast_convolution_kernels.cpp lists
 // those this build has and this CPU runs.
@@ -13,7 +17,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <string>
 #include <vector>
 
 namespace cv {
@@ -22,9 +25,8 @@ namespace detail {
 
 //! The op type of the nodes the layer runs. Attributes: mlsd_dilation (of a 3x3; 1 for a 1x1),
 //! mlsd_activation (fast_convolution::Activation, applied before the residual), mlsd_residual
-//! (1: the node's last input is added to the output), mlsd_kernel (the kernel's name, as
-//! fastConvolutionKernels() lists it), mlsd_precision (LineSegmentDetector::Precision; 3x3 layers
-//! run INT16 with PRECISION_INT16, 1x1 layers stay FP32).
+//! (1: the node's last input is added to the output), mlsd_stride (2: the stem, a 3x3 with
+//! auto_pad SAME_UPPER; absent: 1).
 const char* const kFastConvolutionOp = "MlsdFastConvolution";
 
 //! Registers the layer with cv::dnn's LayerFactory under kFastConvolutionOp (once, thread-safe).
@@ -171,13 +173,9 @@ Int16Kernel availableInt16Kernel();
 Kernel scalarKernel();
 
 //! The kernels this build has and this CPU runs, best first (dispatched instruction sets, then
-//! the baseline's), then the scalar reference; fast_convolution_kernels.cpp.
+//! the baseline's), then the scalar reference; fast_convolution_kernels.cpp. The entries live as
+//! long as the program: FastConvolutionSettings points at them.
 const std::vector<Kernel>& availableKernels();
-
-//! The kernel called @p name (case-insensitive) in availableKernels(), "auto" the first one;
-//! throws cv::Exception
-//! (StsNotImplemented, listing what there is) when this build or CPU has none of that name.
-Kernel kernelByName(const std::string& name);
 
 } // namespace fast_convolution
 }}} // namespace cv::mlsd::detail

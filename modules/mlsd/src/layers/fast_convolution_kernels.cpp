@@ -84,22 +84,28 @@ const std::vector<Kernel>& availableKernels()
     return k;
 }
 
-Kernel kernelByName(const std::string& name)
+} // namespace fast_convolution
+
+namespace {
+
+// The kernel Params::fastConvolutionKernel names; the one place a name becomes a kernel.
+const fast_convolution::Kernel* kernelNamed(const std::string& name)
 {
-    if (sameName(name, "auto"))
-        return availableKernels()[0];
+    const std::vector<fast_convolution::Kernel>& kernels = fast_convolution::availableKernels();
+    if (name.empty() || fast_convolution::sameName(name, "auto"))
+        return kernels.size() > 1 ? &kernels[0] : nullptr;  // only the scalar reference: cv::dnn's layers
     std::string known;
-    for (const Kernel& k : availableKernels())
+    for (const fast_convolution::Kernel& k : kernels)
     {
-        if (sameName(name, k.name))
-            return k;
+        if (fast_convolution::sameName(name, k.name))
+            return &k;
         known += std::string(known.empty() ? "" : ", ") + k.name;
     }
     CV_Error(Error::StsNotImplemented, "mlsd: fast convolution kernel '" + name + "' is not available here (this build and CPU have: " +
                                        known + ")");
 }
 
-} // namespace fast_convolution
+} // namespace
 
 std::vector<std::string> fastConvolutionKernels()
 {
@@ -109,23 +115,9 @@ std::vector<std::string> fastConvolutionKernels()
     return names;
 }
 
-std::string resolveFastConvolutionKernel(const std::string& want)
+std::string FastConvolutionSettings::kernelName() const
 {
-    if (want.empty() || fast_convolution::sameName(want, "auto"))
-    {
-        // The best vector kernel; none (only the scalar reference) leaves cv::dnn's layers.
-        const std::vector<fast_convolution::Kernel>& k = fast_convolution::availableKernels();
-        return k.size() > 1 ? std::string(k[0].name) : std::string();
-    }
-    return fast_convolution::kernelByName(want).name;
-}
-
-std::string fastConvolutionKernelFor(const LineSegmentDetector::Params& p)
-{
-    if (!p.fastConvolution || p.target != dnn::DNN_TARGET_CPU ||
-        (p.backend != dnn::DNN_BACKEND_OPENCV && p.backend != dnn::DNN_BACKEND_DEFAULT))
-        return std::string();
-    return resolveFastConvolutionKernel(p.fastConvolutionKernel);
+    return kernel ? std::string(kernel->name) : std::string();
 }
 
 bool int16Available()
@@ -133,19 +125,26 @@ bool int16Available()
     return fast_convolution::availableInt16Kernel().run3 != nullptr;
 }
 
-void checkPrecision(const LineSegmentDetector::Params& p, const std::string& kernel)
+FastConvolutionSettings fastConvolutionSettingsFor(const LineSegmentDetector::Params& p)
 {
+    FastConvolutionSettings settings;
+    // The layer is a CPU layer of cv::dnn's own backend; elsewhere cv::dnn's layers run.
+    if (p.fastConvolution && p.target == dnn::DNN_TARGET_CPU &&
+        (p.backend == dnn::DNN_BACKEND_OPENCV || p.backend == dnn::DNN_BACKEND_DEFAULT))
+        settings.kernel = kernelNamed(p.fastConvolutionKernel);  // throws for a kernel not here
+    settings.precision = p.precision;
     if (p.precision == LineSegmentDetector::PRECISION_FP32)
-        return;
+        return settings;
     if (p.precision != LineSegmentDetector::PRECISION_INT16)
         CV_Error(Error::StsOutOfRange, "mlsd: Params::precision must be PRECISION_FP32 (0) or PRECISION_INT16 (1), got " +
                                        std::to_string(p.precision));
-    if (kernel.empty())
+    if (!settings.kernel)
         CV_Error(Error::StsNotImplemented, "mlsd: PRECISION_INT16 runs in the fast convolution layers: it needs fastConvolution on, "
                                            "the OpenCV backend and the CPU target");
     if (!int16Available())
         CV_Error(Error::StsNotImplemented, "mlsd: PRECISION_INT16 needs AVX-512 VNNI (OpenCV's AVX512_ICL dispatch mode), which this "
                                            "build or CPU lacks");
+    return settings;
 }
 
 } // namespace detail

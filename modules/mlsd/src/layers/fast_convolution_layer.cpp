@@ -5,8 +5,9 @@
 // convolutions, 3x3 (plain and dilated) and 1x1, and its stride-2 3x3 stem, with their ReLU /
 // ReLU6 and a residual Add fused. The 3x3 ones are ~80% of M-LSD's operations, and OpenCV 4.6's
 // convolution (Debian's build dispatches it up to AVX2, without Winograd) runs them far below
-// the FMA peak (doc/performance.md has the figures). The layer lays the data out for its kernel (the node's
-// mlsd_kernel, fast_convolution_kernels.cpp) and splits the work across threads:
+// the FMA peak (doc/performance.md has the figures). The layer lays the data out for its kernel
+// (FastConvolutionSettings::kernel, handed over by configureFastConvolutions()) and splits the work
+// across threads:
 //  - a register-blocked direct kernel (fast_convolution.simd.hpp), which also runs the 1x1 ones;
 //  - Winograd F(4x4, 3x3) for the 3x3 layers where it pays (useWinograd), its products run as
 //    GEMMs by the 1x1 kernel;
@@ -39,7 +40,6 @@ class FastConvolutionLayer CV_FINAL : public dnn::Layer
 public:
     explicit FastConvolutionLayer(const dnn::LayerParams& params) : Layer(params)
     {
-        kernel = fast_convolution::kernelByName(params.get<String>("mlsd_kernel", "auto"));
         dilation = params.get<int>("mlsd_dilation", 1);
         activation = params.get<int>("mlsd_activation", fast_convolution::ACT_NONE);
         residual = params.get<int>("mlsd_residual", 0) != 0;
@@ -55,6 +55,18 @@ public:
         cin = blobs[0].size[1];
         if (blobs.size() == 2 && int(blobs[1].total()) != cout)
             CV_Error(Error::StsBadArg, "mlsd: MlsdFastConvolution '" + name + "' has a bias that does not match its weight");
+    }
+
+    // The kernel and precision of this layer's net (configureFastConvolutions); the weights packed
+    // for them. Until then the layer refuses to run (forward). Not once it has run: cv::dnn sized
+    // its buffers for the kernel it had.
+    void configure(const FastConvolutionSettings& settings)
+    {
+        CV_Assert(settings.kernel);
+        if (hasRun)
+            CV_Error(Error::StsError, "mlsd: MlsdFastConvolution '" + name + "' has run already: configure a freshly imported net");
+        configured = false;
+        kernel = *settings.kernel;
 
         // Weights packed as the kernel reads them: per block of mr output channels, per input
         // channel and tap, the mr weights side by side (broadcast one by one).
@@ -76,7 +88,7 @@ public:
 
         // PRECISION_INT16: the 3x3 layers run the INT16 kernel, direct (the 1x1 ones, memory-bound
         // in M-LSD, stay FP32: doc/performance.md, "Reduced precision").
-        runsInt16 = taps == 9 && stride == 1 && params.get<int>("mlsd_precision", LineSegmentDetector::PRECISION_FP32) == LineSegmentDetector::PRECISION_INT16;
+        runsInt16 = taps == 9 && stride == 1 && settings.precision == LineSegmentDetector::PRECISION_INT16;
         if (runsInt16)
             packInt16(w);
 
@@ -106,6 +118,7 @@ public:
                 }
             zeros.assign(size_t(blocksN) * mr, 0.f);
         }
+        configured = true;
     }
 
     static Ptr<dnn::Layer> create(dnn::LayerParams& params) { return makePtr<FastConvolutionLayer>(params); }
@@ -128,6 +141,10 @@ public:
             CV_Error(Error::StsBadArg, "mlsd: MlsdFastConvolution '" + name + "': the residual input's shape differs from the output's");
         if (int64(inputs[0][0]) * std::max(cin, cout) * (inputs[0][2] + 8) * (inputs[0][3] + 8) > int64(INT_MAX) / 4)
             CV_Error(Error::StsNoMem, "mlsd: MlsdFastConvolution '" + name + "': the input is too large for its buffers");
+        // The importer asks for the output shape while it builds the net, before the kernel is
+        // known; the buffers depend on the kernel (forward refuses to run without one).
+        if (!configured)
+            return false;
         if (taps == 1)
         {
             // The positions past the last whole tile, run through small zero-padded buffers.
@@ -163,6 +180,10 @@ public:
     void forward(InputArrayOfArrays inputsArr, OutputArrayOfArrays outputsArr, OutputArrayOfArrays internalsArr) CV_OVERRIDE
     {
         CV_TRACE_FUNCTION();
+        if (!configured)
+            CV_Error(Error::StsError, "mlsd: MlsdFastConvolution '" + name + "' has no kernel: its net was imported without "
+                                      "cv::mlsd::detail::configureFastConvolutions() (the module's loader calls it)");
+        hasRun = true;
         std::vector<Mat> inputs, outputs, internals;
         inputsArr.getMatVector(inputs);
         outputsArr.getMatVector(outputs);
@@ -627,7 +648,8 @@ private:
         return g;
     }
 
-    fast_convolution::Kernel kernel;
+    bool configured = false, hasRun = false;
+    fast_convolution::Kernel kernel = {"none", 0, 0, nullptr, nullptr, 0, nullptr, nullptr};
     int dilation = 1, stride = 1, activation = 0, cin = 0, cout = 0, blocks = 0, taps = 9;
     bool winograd = false, residual = false;
     std::vector<float> packed, bias, wgWeights, zeros;
@@ -646,6 +668,31 @@ void registerFastConvolutionLayer()
 {
     static std::once_flag registered;
     std::call_once(registered, [] { dnn::LayerFactory::registerLayer(kFastConvolutionOp, FastConvolutionLayer::create); });
+}
+
+// The layer objects are the net's own: cv::dnn creates one per node of the imported graph
+// (Net::getLayer creates it, where the importer has not yet, and the net keeps it for its
+// forward passes), so settings given here reach this net and no other.
+int configureFastConvolutions(dnn::Net& net, const FastConvolutionSettings& settings)
+{
+    CV_TRACE_FUNCTION();
+    int count = 0;
+    for (const std::string& layerName : net.getLayerNames())
+    {
+        const Ptr<dnn::Layer> layer = net.getLayer(net.getLayerId(layerName));
+        if (layer->type != kFastConvolutionOp)
+            continue;
+        FastConvolutionLayer* fast = dynamic_cast<FastConvolutionLayer*>(layer.get());
+        if (!fast)
+            CV_Error(Error::StsBadArg, "mlsd: layer '" + layerName + "' has the op type " + kFastConvolutionOp +
+                                       " but is not the module's fast convolution layer");
+        if (!settings.kernel)
+            CV_Error(Error::StsBadArg, "mlsd: the network has fast convolution layers ('" + layerName +
+                                       "'), but the settings name no kernel for them");
+        fast->configure(settings);
+        count++;
+    }
+    return count;
 }
 
 }}} // namespace cv::mlsd::detail
