@@ -20,7 +20,6 @@
 #include "opencv2/mlsd.hpp"
 #include "app_utils.hpp"
 #include "mlsd_stages.hpp"
-#include "layers/fast_convolution.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #ifdef MLSD_WITH_XIMGPROC
@@ -117,7 +116,7 @@ void decodeRecords(const std::string& models, const cv::Mat& img, int runs)
     {
         cv::mlsd::detail::ModelInfo info;
         cv::dnn::Net net = cv::mlsd::detail::loadModel(models + "/mlsd_" + key + ".onnx", info,
-                                                       cv::mlsd::detail::fastConvolutionKernelFor(Params()));
+                                                       cv::mlsd::detail::fastConvolutionSettingsFor(Params()));
         cv::Mat blob;
         cv::mlsd::detail::makeInputBlob(img, info.inputSize, info.inputChannels, blob);
         net.setInput(blob);
@@ -193,7 +192,7 @@ double convGflop(cv::dnn::Net& net, const cv::dnn::MatShape& input)
     for (size_t i = 0; i < ids.size(); i++)
     {
         cv::Ptr<cv::dnn::Layer> layer = net.getLayer(ids[i]);
-        if ((layer->type != "Convolution" && layer->type != "MlsdFastConvolution") || layer->blobs.empty() || outs[i].empty() ||
+        if ((layer->type != "Convolution" && !cv::mlsd::detail::isFastConvolutionLayer(*layer)) || layer->blobs.empty() || outs[i].empty() ||
             outs[i][0].size() != 4)
             continue;
         flop += 2.0 * double(layer->blobs[0].total()) * outs[i][0][2] * outs[i][0][3];
@@ -240,7 +239,7 @@ void printLayerComparison(const char* key, cv::dnn::Net& net, cv::dnn::Net& stoc
     for (const auto& layer : layerMedians(stock, blob, info.outputName, runs))
     {
         const int id = net.getLayerId(layer.first);
-        if (id >= 0 && net.getLayer(id)->type == cv::mlsd::detail::kFastConvolutionOp)
+        if (id >= 0 && cv::mlsd::detail::isFastConvolutionLayer(*net.getLayer(id)))
             owner = layer.first;
         else if (id >= 0)
             owner.clear();
@@ -253,7 +252,7 @@ void printLayerComparison(const char* key, cv::dnn::Net& net, cv::dnn::Net& stoc
     for (size_t i = 0; i < ids.size(); i++)
     {
         cv::Ptr<cv::dnn::Layer> layer = net.getLayer(ids[i]);
-        if (layer->type != cv::mlsd::detail::kFastConvolutionOp || outs[i].empty() || outs[i][0].size() != 4)
+        if (!cv::mlsd::detail::isFastConvolutionLayer(*layer) || outs[i].empty() || outs[i][0].size() != 4)
             continue;
         const cv::Mat& w = layer->blobs[0];
         std::printf("conv %s %s %d %d %d %d %d %.4f %.4f\n", key, layer->name.c_str(), w.size[2], w.size[1], w.size[0],
@@ -312,8 +311,8 @@ int main(int argc, char** argv)
         std::printf("peak_gflops %d %.1f\n", threads, fmaPeakGflops(threads));
         cv::mlsd::LineSegmentDetector::Params params;
         params.precision = precision;
-        const std::string kernel = cv::mlsd::detail::fastConvolutionKernelFor(params);
-        cv::mlsd::detail::checkPrecision(params, kernel);
+        const cv::mlsd::detail::FastConvolutionSettings fast = cv::mlsd::detail::fastConvolutionSettingsFor(params);
+        const std::string kernel = fast.kernelName();
         std::printf("kernel %s\n", kernel.empty() ? "none" : kernel.c_str());
         std::printf("precision %s\n", precision == cv::mlsd::LineSegmentDetector::PRECISION_INT16 ? "int16" : "fp32");
         for (const char* key : kModelKeys)
@@ -326,7 +325,7 @@ int main(int argc, char** argv)
             cv::mlsd::detail::ModelInfo info;
             // The network as detect() runs it (fast convolution layers where the CPU allows),
             // and with cv::dnn's own layers only, timed alternately.
-            cv::dnn::Net net = cv::mlsd::detail::loadModel(path, info, kernel, precision);
+            cv::dnn::Net net = cv::mlsd::detail::loadModel(path, info, fast);
             cv::dnn::Net stock = cv::mlsd::detail::loadModel(path, info);
             cv::Mat blob, maps;
             const double preMs = medianMs(runs, [&] { cv::mlsd::detail::makeInputBlob(img, info.inputSize, info.inputChannels, blob); });

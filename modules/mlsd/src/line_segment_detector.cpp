@@ -143,12 +143,12 @@ public:
     LineSegmentDetectorImpl(const String& model, const Params& p)
     {
         detail::checkDetectorParams(p);
-        // Kept: a change of backend, target or fast convolution kernel re-imports the graph.
+        // Kept: a change of the fast convolution settings (fastConvolutionSettingsFor) re-imports the graph.
         modelBytes = detail::readModelFile(model);
-        modelWhat = "model '" + model + "'";
+        modelName = "model '" + model + "'";
         applyParams(p);
         // drawSegments/compareSegments are imgproc's own, so that they behave identically.
-        classical = cv::createLineSegmentDetector();
+        imgprocDetector = cv::createLineSegmentDetector();
     }
 
     void detect(InputArray image, OutputArray lines, OutputArray width, OutputArray prec, OutputArray nfa) CV_OVERRIDE
@@ -180,12 +180,12 @@ public:
 
     void drawSegments(InputOutputArray image, InputArray lines) CV_OVERRIDE
     {
-        classical->drawSegments(image, lines);
+        imgprocDetector->drawSegments(image, lines);
     }
 
     int compareSegments(const Size& size, InputArray lines1, InputArray lines2, InputOutputArray image) CV_OVERRIDE
     {
-        return classical->compareSegments(size, lines1, lines2, image);
+        return imgprocDetector->compareSegments(size, lines1, lines2, image);
     }
 
     Params getParams() const CV_OVERRIDE
@@ -232,14 +232,12 @@ public:
 private:
     void applyParams(const Params& p)
     {
-        // Throws for a kernel this CPU lacks, before anything changes.
-        const std::string kernel = detail::fastConvolutionKernelFor(p);
-        detail::checkPrecision(p, kernel);
-        if (!configured || kernel != routed || p.precision != routedPrecision)
+        // Throws for a kernel or precision this CPU lacks, before anything changes.
+        const detail::FastConvolutionSettings settings = detail::fastConvolutionSettingsFor(p);
+        if (!configured || settings != fastConvolution)
         {
-            net = detail::loadModelFromBuffer(modelBytes, modelWhat, info, kernel, p.precision);
-            routed = kernel;
-            routedPrecision = p.precision;
+            net = detail::loadModelFromBuffer(modelBytes, modelName, info, settings);
+            fastConvolution = settings;
             configured = false;
         }
         if (p.backend != params.backend || !configured)
@@ -279,12 +277,11 @@ private:
     detail::ModelInfo info;
     Params params;
     bool configured = false;
-    std::string routed;  // the fast convolution kernel the net runs, "" for cv::dnn's layers
-    int routedPrecision = PRECISION_FP32;
+    detail::FastConvolutionSettings fastConvolution;  // what the net's fast convolution layers run
     std::vector<uchar> modelBytes;
-    std::string modelWhat;
+    std::string modelName;
     Mat blob;
-    Ptr<cv::LineSegmentDetector> classical;
+    Ptr<cv::LineSegmentDetector> imgprocDetector;
 };
 
 } // namespace
