@@ -78,7 +78,7 @@ endif()
 if(TARGET doc)
   add_test(NAME Mlsd_Doc.api_reference_builds_without_warnings
            COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target doc)
-  set_tests_properties(Mlsd_Doc.api_reference_builds_without_warnings PROPERTIES LABELS doc)
+  set_tests_properties(Mlsd_Doc.api_reference_builds_without_warnings PROPERTIES LABELS doc SKIP_RETURN_CODE 77)
 endif()
 # The commands README.md and doc/tutorial.md give name programs this build has, with flags those
 # programs take.

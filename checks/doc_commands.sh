@@ -15,10 +15,13 @@ while IFS= read -r cmd; do
   prog=$(echo "$cmd" | grep -oE '^build[^ /`]*/(apps|samples)/[a-z_]+')
   kind=$(echo "$prog" | cut -d/ -f2); name=$(basename "$prog")
   exe=$build/$kind/$name
+  # A program of the project: its source is apps/NAME/NAME.cpp or samples/NAME.cpp.
+  { [ "$kind" = apps ] && [ -f "apps/$name/$name.cpp" ]; } || { [ "$kind" = samples ] && [ -f "samples/$name.cpp" ]; } ||
+    fail "the docs run $prog, which is no program of this project: '$cmd'"
   if [ ! -x "$exe" ]; then
-    # mlsd_video needs videoio, which a build may lack (MLSD_OPTIONAL_OPENCV_MODULES).
-    [ "$name" = mlsd_video ] && ! grep -q "MLSD_OPTIONAL_OPENCV_MODULES.*videoio" "$build/CMakeCache.txt" && continue
-    fail "the docs run $prog, which this build does not have ($exe): '$cmd'"
+    # Not in this build (mlsd_video without videoio, MLSD_BUILD_APPS or MLSD_BUILD_SAMPLES off).
+    echo "not built here, its flags unchecked: $prog"
+    continue
   fi
   [ -s "$help/$name" ] || "$exe" --help >"$help/$name" 2>&1 || fail "$exe --help exited $?"
   for flag in $(echo "$cmd" | grep -oE '(^| )--[a-z][a-z0-9-]*' | tr -d ' '); do

@@ -33,7 +33,7 @@ compare)
   echo "PASS: compare_lsd wrote $n comparison images and a $methods-method table"
   ;;
 side_by_side)
-  # OpenCV's --key=value form, the image as the positional argument.
+  # OpenCV's --key=value form (the others use --key value), the image as the positional argument.
   "$cli" --model="$models/mlsd_320x320_tiny.onnx" --output="$out/sbs.png" "$data/images/building.jpg" >"$out/log" 2>&1 ||
     fail "lsd_side_by_side exited $?: $(tail -1 "$out/log")"
   "$check" image "$out/sbs.png" $((868 * 2)) 600 || fail "sbs.png is not the two 868x600 panels"
@@ -45,12 +45,12 @@ side_by_side)
   ;;
 video)
   "$check" sequence "$out" 320 240 "$data"/images/* || fail "could not make the frame sequence"
-  "$cli" --model="$models/mlsd_320x320_tiny.onnx" --input="$out/seq_%02d.png" --output="$out/annotated.avi" \
+  "$cli" --model "$models/mlsd_320x320_tiny.onnx" --input "$out/seq_%02d.png" --output "$out/annotated.avi" \
          >"$out/log" 2>&1 || fail "mlsd_video exited $?: $(tail -1 "$out/log")"
   grep -q '^average_fps: [0-9.]*$' "$out/log" || fail "no average FPS line"
   [ "$(grep -c '^frame ' "$out/log")" -eq 5 ] || fail "expected 5 per-frame lines"
   "$check" video "$out/annotated.avi" 320 240 5 || fail "annotated.avi is not 5 frames of 320x240"
-  "$cli" --model="$models/mlsd_320x320_tiny.onnx" --input="$out/seq_%02d.png" --output="$out/out_%02d.png" \
+  "$cli" --model "$models/mlsd_320x320_tiny.onnx" --input "$out/seq_%02d.png" --output "$out/out_%02d.png" \
          >/dev/null 2>&1 || fail "mlsd_video (frames) exited $?"
   for i in 00 01 02 03 04; do "$check" image "$out/out_$i.png" 320 240 || fail "frame $i"; done
   echo "PASS: mlsd_video annotated 5 frames as video and as images ($(tail -1 "$out/log"))"

@@ -42,8 +42,8 @@ scan)
   "$cli" --model "$large" --input "$data/images/sudoku.png" --output "$out/fixed.png" --size 300x200 >/dev/null || fail "--size"
   "$check" image "$out/fixed.png" 300 200 || fail "--size 300x200 not honoured"
   blank "$out/blank.pgm"
-  check_refused "no square" mlsd_scan "$cli" --model "$large" --input "$out/blank.pgm" --output "$out/none.png"
-  grep -q "no square found" "$out/err" || fail "no-square message: $(cat "$out/err")"
+  check_refused "no quadrilateral" mlsd_scan "$cli" --model "$large" --input "$out/blank.pgm" --output "$out/none.png"
+  grep -q "no quadrilateral found" "$out/err" || fail "no-square message: $(cat "$out/err")"
   [ ! -e "$out/none.png" ] || fail "an output was written although no square was found"
   # Sheet music: the squares mode's best "square" is a thin strip with a negative score, no document.
   notes=/usr/share/doc/opencv-doc/examples/data/notes.png

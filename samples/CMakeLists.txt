@@ -1,9 +1,14 @@
-# Teaching samples, each readable in one screen and using only the public API and
-# cv::CommandLineParser (OpenCV's --key=value form). The tools users run are in apps/.
+# Teaching samples, each readable in one screen, using the public API and the command line the
+# tools use (apps/common/command_line.hpp: cv::CommandLineParser, --key value or --key=value).
+# The tools users run are in apps/.
 add_executable(lsd_side_by_side lsd_side_by_side.cpp)
+target_include_directories(lsd_side_by_side PRIVATE ${CMAKE_SOURCE_DIR}/apps/common)
 target_link_libraries(lsd_side_by_side PRIVATE mlsd::mlsd opencv_imgcodecs opencv_imgproc)
+install(TARGETS lsd_side_by_side RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(MLSD_USE_videoio)
   add_executable(mlsd_video mlsd_video.cpp)
+  target_include_directories(mlsd_video PRIVATE ${CMAKE_SOURCE_DIR}/apps/common)
   target_link_libraries(mlsd_video PRIVATE mlsd::mlsd opencv_videoio)
+  install(TARGETS mlsd_video RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

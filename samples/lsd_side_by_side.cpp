@@ -1,43 +1,33 @@
 // M-LSD as a drop-in for OpenCV's LSD: both detectors behind the same cv::Ptr<cv::LineSegmentDetector>,
 // run on one image, drawn side by side.
 //
-//   lsd_side_by_side --model=models/mlsd_512x512_large.onnx [--output=side_by_side.png] [IMAGE]
+//   lsd_side_by_side --model models/mlsd_512x512_large.onnx [--output side_by_side.png] [IMAGE]
 
 #include <opencv2/mlsd.hpp>
+#include "command_line.hpp"
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <iostream>
 
+// app::CommandLine (apps/common/command_line.hpp) is cv::CommandLineParser taking --key value
+// as well as --key=value, and refusing unknown flags.
 static const char* keys =
-    "{help h   |                  | print this help }"
-    "{model    | <none>           | M-LSD ONNX model, e.g. models/mlsd_512x512_large.onnx }"
+    "{help h   | false            | print this help }"
+    "{model    |                  | M-LSD ONNX model, e.g. models/mlsd_512x512_large.onnx }"
     "{output   | side_by_side.png | the image with M-LSD's segments (left) and LSD's (right) }"
     "{@image   | /usr/share/doc/opencv-doc/examples/data/building.jpg | image to read }";
 
 int main(int argc, char** argv)
 {
-    cv::CommandLineParser parser(argc, argv, keys);
-    parser.about("M-LSD next to cv::createLineSegmentDetector() on one image");
-    if (parser.has("help"))
-    {
-        parser.printMessage();
-        return 0;
-    }
-    const std::string model = parser.get<std::string>("model");
-    const std::string input = parser.get<std::string>("@image");
-    const std::string output = parser.get<std::string>("output");
-    if (!parser.check())
-    {
-        parser.printErrors();
-        return 2;
-    }
+    app::toolName() = "lsd_side_by_side";
+    const app::CommandLine cl(argc, argv, keys, "M-LSD next to cv::createLineSegmentDetector() on one image");
+    const std::string model = cl.text("model"), input = cl.text("@image"), output = cl.text("output");
+    if (model.empty())
+        app::die("--model is required (see --help)", 2);
     cv::Mat image = cv::imread(input, cv::IMREAD_COLOR);
     if (image.empty())
-    {
-        std::cerr << "cannot read image '" << input << "'" << std::endl;
-        return 1;
-    }
+        app::die("cannot read image '" + input + "'");
     try
     {
         // The same interface for both: code written against cv::LineSegmentDetector takes either.
@@ -58,15 +48,11 @@ int main(int argc, char** argv)
         cv::Mat sheet;
         cv::hconcat(panels[0], panels[1], sheet);
         if (!cv::imwrite(output, sheet))
-        {
-            std::cerr << "cannot write '" << output << "'" << std::endl;
-            return 1;
-        }
+            app::die("cannot write '" + output + "'");
     }
     catch (const cv::Exception& e)
     {
-        std::cerr << e.what() << std::endl;
-        return 1;
+        app::die(e.err);
     }
     return 0;
 }

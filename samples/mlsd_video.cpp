@@ -1,7 +1,7 @@
 // mlsd_video: M-LSD on a video file or an image sequence, through cv::VideoCapture (videoio).
 //
-//   mlsd_video --model=M.onnx --input=VIDEO_OR_PATTERN --output=VIDEO_OR_PATTERN
-//              [--max-frames=N] [--fps=F]
+//   mlsd_video --model M.onnx --input VIDEO_OR_PATTERN --output VIDEO_OR_PATTERN
+//              [--max-frames N] [--fps F]
 //
 // Input: a video file, or an image sequence as a printf pattern (frames/img_%03d.png). Output: a
 // video (.avi: Motion-JPEG, written by OpenCV itself; other containers as the installed videoio
@@ -9,51 +9,39 @@
 // average FPS over the whole run (detection and drawing, reading and writing excluded) last.
 
 #include <opencv2/mlsd.hpp>
+#include "command_line.hpp"
 
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/videoio.hpp>
 
 #include <chrono>
 #include <cstdio>
-#include <iostream>
 #include <string>
 #include <vector>
 
+// app::CommandLine (apps/common/command_line.hpp) is cv::CommandLineParser taking --key value
+// as well as --key=value, and refusing unknown flags.
 static const char* keys =
-    "{help h     |        | print this help }"
-    "{model      | <none> | M-LSD ONNX model, e.g. models/mlsd_320x320_tiny.onnx }"
-    "{input      | <none> | video file, or image sequence pattern such as frames/img_%03d.png }"
-    "{output     | <none> | .avi (Motion-JPEG) or another container videoio can write, or a pattern out_%03d.png }"
-    "{max-frames | -1     | stop after this many frames (-1: all) }"
-    "{fps        | 0      | frame rate written into an output video (0: the input's, else 25) }";
+    "{help h     | false | print this help }"
+    "{model      |       | M-LSD ONNX model, e.g. models/mlsd_320x320_tiny.onnx }"
+    "{input      |       | video file, or image sequence pattern such as frames/img_%03d.png }"
+    "{output     |       | .avi (Motion-JPEG) or another container videoio can write, or a pattern out_%03d.png }"
+    "{max-frames | -1    | stop after this many frames (-1: all) }"
+    "{fps        | 0     | frame rate written into an output video (0: the input's, else 25) }";
 
 static bool isPattern(const std::string& s) { return s.find('%') != std::string::npos; }
 
-// One line on stderr and exit status 1.
-static int fail(const std::string& message)
-{
-    std::cerr << "mlsd_video: " << message << std::endl;
-    return 1;
-}
+using app::die;
 
 int main(int argc, char** argv)
 {
-    cv::CommandLineParser parser(argc, argv, keys);
-    parser.about("M-LSD on every frame of a video or an image sequence");
-    if (parser.has("help"))
-    {
-        parser.printMessage();
-        return 0;
-    }
-    const std::string model = parser.get<std::string>("model"), input = parser.get<std::string>("input"),
-                      output = parser.get<std::string>("output");
-    const int maxFrames = parser.get<int>("max-frames");
-    double fps = parser.get<double>("fps");
-    if (!parser.check())
-    {
-        parser.printErrors();
-        return 2;
-    }
+    app::toolName() = "mlsd_video";
+    const app::CommandLine cl(argc, argv, keys, "mlsd_video: M-LSD on every frame of a video or an image sequence");
+    const std::string model = cl.text("model"), input = cl.text("input"), output = cl.text("output");
+    const long maxFrames = long(cl.number("max-frames"));
+    double fps = cl.number("fps");
+    if (model.empty() || input.empty() || output.empty())
+        die("--model, --input and --output are required (see --help)", 2);
 
     try
     {
@@ -61,7 +49,7 @@ int main(int argc, char** argv)
         cv::Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(model);
         cv::VideoCapture cap(input, isPattern(input) ? cv::CAP_IMAGES : cv::CAP_ANY);
         if (!cap.isOpened())
-            return fail("cannot open input '" + input + "' as a video or an image sequence");
+            die("cannot open input '" + input + "' as a video or an image sequence");
         if (fps <= 0)
             fps = cap.get(cv::CAP_PROP_FPS) > 0 ? cap.get(cv::CAP_PROP_FPS) : 25.0;
 
@@ -81,7 +69,7 @@ int main(int argc, char** argv)
                 const bool seq = isPattern(output);
                 const int fourcc = seq ? 0 : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
                 if (!writer.open(output, seq ? cv::CAP_IMAGES : cv::CAP_ANY, fourcc, fps, frame.size(), true))
-                    return fail("cannot open output '" + output + "' for writing");
+                    die("cannot open output '" + output + "' for writing");
             }
             writer.write(frame);
             totalMs += ms;
@@ -89,12 +77,12 @@ int main(int argc, char** argv)
             std::printf("frame %ld: %zu segments, %.1f ms, %.1f FPS\n", n, lines.size(), ms, 1000.0 / ms);
         }
         if (n == 0)
-            return fail("no frame could be read from '" + input + "'");
+            die("no frame could be read from '" + input + "'");
         std::printf("frames: %ld\naverage_fps: %.2f\n", n, 1000.0 * n / totalMs);
     }
     catch (const cv::Exception& e)
     {
-        return fail(e.err);
+        die(e.err);
     }
     return 0;
 }

@@ -115,7 +115,7 @@ if [ "$build_only" = 0 ]; then
   # The kernels this aarch64 build offers, and a detection through the sample as a user runs it.
   "${run[@]}" "$build/apps/mlsd_detect" --model "$models/mlsd_320x320_tiny.onnx" --input "$data/images/building.jpg" \
     --json "$build/building.json" --output "$build/building.png"
-  # Under the emulator a 320 x 320 tiny detection takes ~7 s (~200x native), so the tests run
+  # The emulator runs a detection two orders of magnitude slower than native, so the tests run
   # here are those that run no more than a few small networks: the unit tests (decoding, params,
   # loading and hostile models, evaluation, line maps, squares, the detector's API and hostile
   # images, the input blob against cv::resize: AArch64 rounds the area resize its own way), the

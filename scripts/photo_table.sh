@@ -26,13 +26,15 @@ for t in 1 2; do
 done
 "$py" - "$tmp/photo.txt" <<'EOF'
 import sys
-rows = [l.split() for l in open(sys.argv[1])]
+rows = [l.split() for l in open(sys.argv[1]) if len(l.split()) == 5]
+order = ["320x320_tiny", "320x320_large", "512x512_tiny", "512x512_large", "320", "512"]
+label = {"320": "320x320", "512": "512x512"}
 def table(header, kind):  # one row per model (or input size) and thread count: a, b, b / a
     print(header)
     print("|---|---|---|---|---|")
-    for r in sorted((r for r in rows if r[1] == kind), key=lambda r: (r[2], r[0])):
+    for r in sorted((r for r in rows if r[1] == kind), key=lambda r: (order.index(r[2]), r[0])):
         a, b = float(r[3]), float(r[4])
-        print(f"| {r[2]} | {r[0]} | {a:.2f} | {b:.2f} | {b / a:.3f} |")
+        print(f"| {label.get(r[2], r[2])} | {r[0]} | {a:.2f} | {b:.2f} | {b / a:.3f} |")
 table("| model | threads | detect() building.jpg (ms) | detect() 4000x3000 (ms) | ratio |", "photo_detect")
 print()
 table("| input | threads | pre-processing 4000x3000, official order (ms) | ours (ms) | ratio |", "photo_preprocess")

@@ -50,7 +50,7 @@ def main():
     ap.add_argument("--build", default=str(REPO / "build"))
     ap.add_argument("--models", default=str(REPO / "models"))
     a = ap.parse_args()
-    cli = Path(a.build) / "samples" / "mlsd_detect"
+    cli = Path(a.build) / "apps" / "mlsd_detect"
     models = Path(a.models)
     cv2.setNumThreads(a.threads)
     image = cv2.imread(IMAGE)

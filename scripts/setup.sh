@@ -16,7 +16,7 @@ models=${MLSD_MODELS_DIR:-$repo/models}
 jobs=${JOBS:-$(nproc)}
 
 # Debian packages: the toolchain, OpenCV 4.6 (+ contrib for ximgproc), ONNX's protobuf classes,
-# GoogleTest, Google Benchmark, opencv-doc for the sample images, doxygen for the API reference,
+# GoogleTest, opencv-doc for the sample images, doxygen for the API reference,
 # Debian's PyTorch stack for training/ (used through /usr/bin/python3), pybind11 and venv for the
 # Python package (python/), and Slurm with munge for
 # the job-array test (scripts/slurm_local.sh starts its own daemons; none is configured here).

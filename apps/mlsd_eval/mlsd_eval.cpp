@@ -83,11 +83,11 @@ bool onOff(const std::string& v, const std::string& flag)
 
 // cv::FileStorage reads JSON whose top level is an object; these files are arrays, so the text
 // is wrapped in {"root": ...} and read from memory.
-cv::FileStorage openJsonArray(const std::string& path, const char* what)
+cv::FileStorage openJsonArray(const std::string& path, const char* description)
 {
     std::ifstream f(path, std::ios::binary);
     if (!f)
-        die(std::string("cannot open ") + what + " '" + path + "'");
+        die(std::string("cannot open ") + description + " '" + path + "'");
     std::stringstream ss;
     ss << f.rdbuf();
     cv::FileStorage fs;
@@ -99,7 +99,7 @@ cv::FileStorage openJsonArray(const std::string& path, const char* what)
     {
     }
     if (!fs.isOpened() || !fs["root"].isSeq())
-        die(std::string(what) + " '" + path + "' is not a JSON array");
+        die(std::string(description) + " '" + path + "' is not a JSON array");
     return fs;
 }
 

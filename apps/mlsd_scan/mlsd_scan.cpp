@@ -108,7 +108,7 @@ int main(int argc, char** argv)
         std::vector<float> scores;
         lsd->detectSquares(image, squares, scores);
         if (squares.empty())
-            die("no square found in '" + input + "'");
+            die("no quadrilateral found in '" + input + "'");  // the words scripts read: kept
 
         const std::vector<cv::Point2f> q = orderCorners(squares[0]);
         // The bars: a document is the squares mode's confident choice, a real part of the photo, and
@@ -143,7 +143,7 @@ int main(int argc, char** argv)
             if (!cv::imwrite(corners, canvas))
                 die("cannot write '" + corners + "'");
         }
-        std::printf("square (%d, %d) (%d, %d) (%d, %d) (%d, %d), score %.4f (best of %zu) -> %s (%dx%d)\n",
+        std::printf("quadrilateral (%d, %d) (%d, %d) (%d, %d) (%d, %d), score %.4f (best of %zu) -> %s (%dx%d)\n",
                     int(q[0].x), int(q[0].y), int(q[1].x), int(q[1].y), int(q[2].x), int(q[2].y), int(q[3].x),
                     int(q[3].y), scores[0], squares.size(), output.c_str(), size.width, size.height);
     }

@@ -10,9 +10,8 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 MODELS = Path(os.environ.get("MLSD_MODELS_DIR") or REPO / "models")
 DATA = Path(os.environ.get("MLSD_TEST_DATA_PATH") or REPO.parent / "shared" / "testdata")
-MLSD_DETECT = Path(os.environ.get("MLSD_DETECT") or REPO / "build" / "samples" / "mlsd_detect")
-LINES_REFERENCE = Path(os.environ.get("MLSD_LINES_REFERENCE") or
-                       REPO / "build" / "modules" / "mlsd" / "test" / "lines_reference")
+MLSD_DETECT = Path(os.environ.get("MLSD_DETECT") or REPO / "build" / "apps" / "mlsd_detect")
+LINES_REFERENCE = Path(os.environ.get("MLSD_LINES_REFERENCE") or REPO / "build" / "checks" / "lines_reference")
 IMAGES = ["board.jpg", "box_in_scene.png", "building.jpg", "home.jpg", "sudoku.png"]
 
 

@@ -24,8 +24,8 @@ Size networkInputSize(Size modelSize, const LineSegmentDetector::Params& p, Size
     // encoder's total stride).
     const int side = std::max(s.width, s.height);
     const double r = double(imageSize.width) / imageSize.height;
-    const int other = std::max(32, int(std::lround(side * std::min(r, 1.0 / r) / 32.0)) * 32);
-    return r >= 1 ? Size(side, other) : Size(other, side);
+    const int shorter = std::max(32, int(std::lround(side * std::min(r, 1.0 / r) / 32.0)) * 32);
+    return r >= 1 ? Size(side, shorter) : Size(shorter, side);
 }
 
 void makeInputBlob(InputArray _image, Size inputSize, int channels, Mat& blob)

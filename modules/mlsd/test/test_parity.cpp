@@ -87,8 +87,8 @@ TEST_P(Mlsd_Parity, matches_official_pipeline_on_shared_images)
     p.scoreThreshold = float(decodeNode["score_thr"]);
     p.lengthThreshold = 2.f * float(decodeNode["dist_thr"]);  // map px -> input px
     p.fastConvolution = kernel != "stock";
-    const bool int16 = kernel == "int16";
-    if (int16)
+    const bool reducedPrecision = kernel == "int16";
+    if (reducedPrecision)
         p.precision = cv::mlsd::LineSegmentDetector::PRECISION_INT16;
     else if (p.fastConvolution)
         p.fastConvolutionKernel = kernel;
@@ -112,7 +112,7 @@ TEST_P(Mlsd_Parity, matches_official_pipeline_on_shared_images)
         std::printf("[ parity ] %-14s %-10s %-17s reference %4zu  ours %4zu  reference unmatched %d (%.1f%%)  ours unmatched %d (%.1f%%)\n",
                     key.c_str(), kernel.c_str(), name.c_str(), ref.size(), ours.size(), missing, 100.0 * missing / std::max<size_t>(1, ref.size()),
                     extra, 100.0 * extra / std::max<size_t>(1, ours.size()));
-        if (!int16)
+        if (!reducedPrecision)
         {
             EXPECT_LE(missing, allowedMissing) << key << " " << name << ": reference segments without a match within 1 px";
             EXPECT_LE(extra, allowedExtra) << key << " " << name << ": segments of ours without a reference match within 1 px";
@@ -127,7 +127,7 @@ TEST_P(Mlsd_Parity, matches_official_pipeline_on_shared_images)
     const double matchedOurs = 100.0 * (totalOurs - totalExtra) / std::max(1, totalOurs);
     std::printf("[ parity ] %-14s %-10s all images: %d reference segments, %d unmatched; within 1 px: reference %.1f%%, ours %.1f%%\n",
                 key.c_str(), kernel.c_str(), total, totalMissing, matchedRef, matchedOurs);
-    if (int16)
+    if (reducedPrecision)
     {
         EXPECT_GE(matchedRef, 97.0) << key << " int16: reference segments with a match of ours within 1 px";
         EXPECT_GE(matchedOurs, 97.0) << key << " int16: segments of ours with a reference match within 1 px";

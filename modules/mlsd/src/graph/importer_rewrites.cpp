@@ -595,9 +595,9 @@ private:
                 fail(modelName, "Resize node '" + n.name() + "' has an empty input");
             // tf2onnx wrote absolute sizes for the input size it exported at; M-LSD's decoder
             // upsamples by whole factors, so anything else means the declared input was edited.
-            const int64_t th = int64_t(target[0]), tw = int64_t(target[1]);
-            if (th <= src.first || tw <= src.second || th % src.first || tw % src.second)
-                fail(modelName, "Resize node '" + n.name() + "' targets " + std::to_string(th) + "x" + std::to_string(tw) +
+            const int64_t targetH = int64_t(target[0]), targetW = int64_t(target[1]);
+            if (targetH <= src.first || targetW <= src.second || targetH % src.first || targetW % src.second)
+                fail(modelName, "Resize node '" + n.name() + "' targets " + std::to_string(targetH) + "x" + std::to_string(targetW) +
                            " from " + std::to_string(src.first) + "x" + std::to_string(src.second) +
                            ": the graph's sizes do not match its declared input size (was the input shape edited? "
                            "use Params::inputSize to run at another size)");

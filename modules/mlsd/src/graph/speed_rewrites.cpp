@@ -98,7 +98,7 @@ int routeFastConvolutions(onnx::ModelProto& model)
     const Initializers inits = initializers(graph);
     std::unordered_map<std::string, int> uses = useCounts(graph);
 
-    int routed = 0;
+    int renamed = 0;  // the Conv nodes given the layer's op type
     std::vector<int> dropped;
     for (int i = 0; i < graph.node_size(); i++)
     {
@@ -156,7 +156,7 @@ int routeFastConvolutions(onnx::ModelProto& model)
         *n.add_attribute() = intAttr("mlsd_activation", act);
         if (stem)
             *n.add_attribute() = intAttr("mlsd_stride", 2);
-        routed++;
+        renamed++;
     }
     deleteNodes(graph, dropped);
 
@@ -194,7 +194,7 @@ int routeFastConvolutions(onnx::ModelProto& model)
         }
     }
     deleteNodes(graph, adds);
-    return routed;
+    return renamed;
 }
 
 }}} // namespace cv::mlsd::detail
