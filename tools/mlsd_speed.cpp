@@ -20,6 +20,7 @@
 #include "opencv2/mlsd.hpp"
 #include "app_utils.hpp"
 #include "mlsd_stages.hpp"
+#include "net_profile.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #ifdef MLSD_WITH_XIMGPROC
@@ -198,31 +199,6 @@ double convGflop(cv::dnn::Net& net, const cv::dnn::MatShape& input)
         flop += 2.0 * double(layer->blobs[0].total()) * outs[i][0][2] * outs[i][0][3];
     }
     return flop / 1e9;
-}
-
-// Per-layer medians of cv::dnn's profile over @p runs forward passes: (layer name, ms), in the
-// net's order.
-std::vector<std::pair<std::string, double> > layerMedians(cv::dnn::Net& net, const cv::Mat& blob,
-                                                          const std::string& output, int runs)
-{
-    const std::vector<cv::String> names = net.getLayerNames();
-    std::vector<std::vector<double> > t(names.size());
-    for (int r = 0; r < runs; r++)
-    {
-        net.setInput(blob);
-        net.forward(output);
-        std::vector<double> ticks;
-        net.getPerfProfile(ticks);
-        for (size_t i = 0; i < ticks.size() && i < t.size(); i++)
-            t[i].push_back(ticks[i] * 1000.0 / cv::getTickFrequency());
-    }
-    std::vector<std::pair<std::string, double> > med;
-    for (size_t i = 0; i < names.size(); i++)
-    {
-        std::sort(t[i].begin(), t[i].end());
-        med.push_back(std::make_pair(names[i], t[i].empty() ? 0.0 : t[i][t[i].size() / 2]));
-    }
-    return med;
 }
 
 // One record per fast convolution layer: its shape, its time, and the time the stock net spends

@@ -12,6 +12,7 @@
 #include "opencv2/mlsd.hpp"
 #include "app_utils.hpp"
 #include "mlsd_stages.hpp"
+#include "net_profile.hpp"
 
 #include <opencv2/dnn/all_layers.hpp>
 #include <oneapi/dnnl/dnnl.hpp>
@@ -45,29 +46,6 @@ std::string classOf(const Shape& s)
     if (s.dilation > 1)
         return "dilated 3x3";
     return s.stride == 1 ? "dense 3x3" : "dense 3x3 stride 2";
-}
-
-// Per-layer medians of cv::dnn's profile over @p runs forward passes, by layer name.
-std::map<std::string, double> layerMedians(cv::dnn::Net& net, const cv::Mat& blob, const std::string& output, int runs)
-{
-    const std::vector<cv::String> names = net.getLayerNames();
-    std::vector<std::vector<double> > t(names.size());
-    for (int r = 0; r < runs + 2; r++)
-    {
-        net.setInput(blob);
-        net.forward(output);
-        std::vector<double> ticks;
-        net.getPerfProfile(ticks);
-        for (size_t i = 0; r >= 2 && i < ticks.size() && i < t.size(); i++)
-            t[i].push_back(ticks[i] * 1000.0 / cv::getTickFrequency());
-    }
-    std::map<std::string, double> med;
-    for (size_t i = 0; i < names.size(); i++)
-    {
-        std::sort(t[i].begin(), t[i].end());
-        med[names[i]] = t[i].empty() ? 0.0 : t[i][t[i].size() / 2];
-    }
-    return med;
 }
 
 // oneDNN's time for @p s in @p type (f32, bf16 or u8 with s8 weights), median of @p runs after
@@ -157,8 +135,14 @@ int main(int argc, char** argv)
         cv::dnn::Net stock = detail::loadModel(model, info);
         cv::Mat blob;
         detail::makeInputBlob(image, info.inputSize, info.inputChannels, blob);
-        const std::map<std::string, double> oursMs = layerMedians(ours, blob, info.outputName, runs);
-        const std::map<std::string, double> stockMs = layerMedians(stock, blob, info.outputName, runs);
+        // Two passes first: the nets were loaded, never run.
+        layerMedians(ours, blob, info.outputName, 2);
+        layerMedians(stock, blob, info.outputName, 2);
+        std::map<std::string, double> oursMs, stockMs;
+        for (const auto& layer : layerMedians(ours, blob, info.outputName, runs))
+            oursMs[layer.first] = layer.second;
+        for (const auto& layer : layerMedians(stock, blob, info.outputName, runs))
+            stockMs[layer.first] = layer.second;
 
         std::vector<int> ids;
         std::vector<std::vector<cv::dnn::MatShape> > ins, outs;
