@@ -236,23 +236,27 @@ void printLayerComparison(const char* key, cv::dnn::Net& net, cv::dnn::Net& stoc
     }
 }
 
+// The flags (cv::CommandLineParser keys; app::CommandLine also takes "--key value").
+const char* kKeys =
+    "{help h    | false   | print this help }"
+    "{what      | compare | compare (scripts/speed_compare.sh), photo (scripts/photo_table.sh) or decode }"
+    "{threads   | 2       | cv::setNumThreads }"
+    "{runs      | 15      | timed runs per median }"
+    "{image     | /usr/share/doc/opencv-doc/examples/data/building.jpg | the image }"
+    "{dump-dir  |         | compare: write the official NHWC input blobs here, for ONNX Runtime }"
+    "{profile   | 5       | compare: how many of the costliest layers to list per model }"
+    "{per-layer | 0       | compare: 1 adds a record per fast convolution layer }"
+    "{precision | fp32    | compare: fp32 or int16 (Params::precision) }"
+    "{extras    | 1       | compare: 0 leaves out the aspect-ratio, LSD and FLD records }";
+
+const char* kAbout = "mlsd_speed: timings of detect() and its parts, as records for the scripts that make doc/performance.md's tables.";
+
 } // namespace
 
 int main(int argc, char** argv)
 {
     app::toolName() = "mlsd_speed";
-    const app::CommandLine cl(argc, argv,
-        "{help h    | false   | print this help }"
-        "{what      | compare | compare (scripts/speed_compare.sh), photo (scripts/photo_table.sh) or decode }"
-        "{threads   | 2       | cv::setNumThreads }"
-        "{runs      | 15      | timed runs per median }"
-        "{image     | /usr/share/doc/opencv-doc/examples/data/building.jpg | the image }"
-        "{dump-dir  |         | compare: write the official NHWC input blobs here, for ONNX Runtime }"
-        "{profile   | 5       | compare: how many of the costliest layers to list per model }"
-        "{per-layer | 0       | compare: 1 adds a record per fast convolution layer }"
-        "{precision | fp32    | compare: fp32 or int16 (Params::precision) }"
-        "{extras    | 1       | compare: 0 leaves out the aspect-ratio, LSD and FLD records }",
-        "mlsd_speed: timings of detect() and its parts, as records for the scripts that make doc/performance.md's tables.");
+    const app::CommandLine cl(argc, argv, kKeys, kAbout);
     const std::string what = cl.text("what"), imagePath = cl.text("image"), dumpDir = cl.text("dump-dir");
     const int threads = int(cl.number("threads")), runs = int(cl.number("runs")), profile = int(cl.number("profile"));
     const bool perLayer = cl.number("per-layer") == 1, extras = cl.number("extras") == 1;

@@ -107,18 +107,22 @@ double onednnMs(const Shape& s, dnnl::memory::data_type type, int runs, std::str
     }
 }
 
+// The flags (cv::CommandLineParser keys; app::CommandLine also takes "--key value").
+const char* kKeys =
+    "{help h  | false | print this help }"
+    "{model   |       | M-LSD ONNX model; required }"
+    "{threads | 1     | cv::setNumThreads (set OMP_NUM_THREADS to the same for oneDNN) }"
+    "{runs    | 21    | timed runs per median }"
+    "{image   | /usr/share/doc/opencv-doc/examples/data/building.jpg | the network's input image }";
+
+const char* kAbout = "onednn_layers: per convolution, the module's network against oneDNN's convolution on this CPU.";
+
 } // namespace
 
 int main(int argc, char** argv)
 {
     app::toolName() = "onednn_layers";
-    const app::CommandLine cl(argc, argv,
-        "{help h  | false | print this help }"
-        "{model   |       | M-LSD ONNX model; required }"
-        "{threads | 1     | cv::setNumThreads (set OMP_NUM_THREADS to the same for oneDNN) }"
-        "{runs    | 21    | timed runs per median }"
-        "{image   | /usr/share/doc/opencv-doc/examples/data/building.jpg | the network's input image }",
-        "onednn_layers: per convolution, the module's network against oneDNN's convolution on this CPU.");
+    const app::CommandLine cl(argc, argv, kKeys, kAbout);
     const std::string model = cl.text("model");
     const int threads = int(cl.number("threads")), runs = int(cl.number("runs"));
     if (model.empty())
