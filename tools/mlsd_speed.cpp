@@ -20,7 +20,7 @@
 #include "opencv2/mlsd.hpp"
 #include "app_utils.hpp"
 #include "mlsd_stages.hpp"
-#include "net_profile.hpp"
+#include "timing.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #ifdef MLSD_WITH_XIMGPROC
@@ -46,40 +46,6 @@
 #endif
 
 namespace {
-
-double medianMs(int runs, const std::function<void()>& f)
-{
-    for (int i = 0; i < 3; i++) f();
-    std::vector<double> ms;
-    for (int i = 0; i < runs; i++)
-    {
-        const auto t0 = std::chrono::steady_clock::now();
-        f();
-        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    }
-    std::sort(ms.begin(), ms.end());
-    return ms[ms.size() / 2];
-}
-
-// Medians of @p f and @p g timed alternately, each after 3 warm-ups.
-std::pair<double, double> alternatedMs(int runs, const std::function<void()>& f, const std::function<void()>& g)
-{
-    for (int i = 0; i < 3; i++) { f(); g(); }
-    std::vector<double> a, b;
-    for (int i = 0; i < runs; i++)
-    {
-        const auto t0 = std::chrono::steady_clock::now();
-        f();
-        const auto t1 = std::chrono::steady_clock::now();
-        g();
-        const auto t2 = std::chrono::steady_clock::now();
-        a.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-        b.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
-    }
-    std::sort(a.begin(), a.end());
-    std::sort(b.begin(), b.end());
-    return std::make_pair(a[a.size() / 2], b[b.size() / 2]);
-}
 
 const char* const kModelKeys[] = {"320x320_tiny", "320x320_large", "512x512_tiny", "512x512_large"};
 
@@ -309,23 +275,10 @@ int main(int argc, char** argv)
             cv::dnn::Net stock = cv::mlsd::detail::loadModel(path, info);
             cv::Mat blob, maps;
             const double preMs = medianMs(runs, [&] { cv::mlsd::detail::makeInputBlob(img, info.inputSize, info.inputChannels, blob); });
-            double netMs = 0, stockMs = 0;
-            {
-                std::vector<double> a, b;
-                net.setInput(blob); net.forward(info.outputName); stock.setInput(blob); stock.forward(info.outputName);
-                for (int r = 0; r < runs; r++)
-                {
-                    int64 t0 = cv::getTickCount();
-                    net.setInput(blob); maps = net.forward(info.outputName);
-                    int64 t1 = cv::getTickCount();
-                    stock.setInput(blob); stock.forward(info.outputName);
-                    int64 t2 = cv::getTickCount();
-                    a.push_back((t1 - t0) * 1000.0 / cv::getTickFrequency());
-                    b.push_back((t2 - t1) * 1000.0 / cv::getTickFrequency());
-                }
-                std::sort(a.begin(), a.end()); std::sort(b.begin(), b.end());
-                netMs = a[a.size() / 2]; stockMs = b[b.size() / 2];
-            }
+            const std::pair<double, double> networkMs = alternatedMs(
+                runs, [&] { net.setInput(blob); maps = net.forward(info.outputName); },
+                [&] { stock.setInput(blob); stock.forward(info.outputName); });
+            const double netMs = networkMs.first, stockMs = networkMs.second;
             maps = maps.clone();
             const double decMs = medianMs(runs, [&] {
                 cv::mlsd::decodeSegments(maps, info.inputSize, img.size(), cv::mlsd::LineSegmentDetector::Params(), lines);

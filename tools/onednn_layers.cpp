@@ -12,14 +12,13 @@
 #include "opencv2/mlsd.hpp"
 #include "app_utils.hpp"
 #include "mlsd_stages.hpp"
-#include "net_profile.hpp"
+#include "timing.hpp"
 
 #include <opencv2/dnn/all_layers.hpp>
 #include <oneapi/dnnl/dnnl.hpp>
 
 #include <algorithm>
 #include <cstdint>
-#include <chrono>
 #include <cstdio>
 #include <map>
 #include <unordered_map>
@@ -88,17 +87,10 @@ double onednnMs(const Shape& s, dnnl::memory::data_type type, int runs, std::str
         dnnl::convolution_forward conv(pd);
         const std::unordered_map<int, memory> args = {
             {DNNL_ARG_SRC, srcMem}, {DNNL_ARG_WEIGHTS, weightsMem}, {DNNL_ARG_BIAS, biasMem}, {DNNL_ARG_DST, dstMem}};
-        std::vector<double> ms;
-        for (int r = 0; r < runs + 3; r++)
-        {
-            const auto t0 = std::chrono::steady_clock::now();
+        return medianMs(runs, [&] {
             conv.execute(stream, args);
             stream.wait();
-            if (r >= 3)
-                ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-        }
-        std::sort(ms.begin(), ms.end());
-        return ms[ms.size() / 2];
+        });
     }
     catch (const dnnl::error&)
     {
