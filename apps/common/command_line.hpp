@@ -78,7 +78,7 @@ public:
             }
             const size_t start = a.compare(0, 2, "--") == 0 ? 2 : 1, eq = a.find('=');
             const std::string key = a.substr(start, eq == std::string::npos ? std::string::npos : eq - start);
-            if (!aliases_.count(key))
+            if (!canonical_.count(key))
                 die("unknown argument '" + a + "' (see --help)", 2);
             const bool optional = std::find(optionalValue.begin(), optionalValue.end(), key) != optionalValue.end();
             if (switches_.count(key))
@@ -88,12 +88,12 @@ public:
                     die("bad value '" + v + "' for --" + key + " (a switch: give it alone, or =true / =false)", 2);
                 if (v == "true")
                 {
-                    given_.push_back(key);
+                    given_.insert(canonical_.at(key));
                     args.push_back("--" + key);
                 }
                 continue;
             }
-            given_.push_back(key);
+            given_.insert(canonical_.at(key));
             if (eq != std::string::npos)
                 args.push_back(a);
             else if (optional && (i + 1 >= argc || std::string(argv[i + 1]).compare(0, 2, "--") == 0))
@@ -125,10 +125,8 @@ public:
     //! Whether @p key (any of its names) is on the command line (a switch: given and not =false).
     bool has(const std::string& key) const
     {
-        for (const std::string& name : given_)
-            if (name == key || (aliases_.count(name) && std::count(aliases_.at(name).begin(), aliases_.at(name).end(), key)))
-                return true;
-        return false;
+        const auto name = canonical_.find(key);
+        return name != canonical_.end() && given_.count(name->second);
     }
     //! The key's value: its default from the keys when it is not given, "" for an optional value
     //! given without one. Positional keys by their "@name".
@@ -158,17 +156,17 @@ private:
                     positionals_++;
                     continue;
                 }
-                aliases_[n] = names;
+                canonical_[n] = names[0];  // "help h": -h and --help are one key
                 if (def == "false")
                     switches_.insert(n);
             }
         }
     }
 
-    std::map<std::string, std::vector<std::string>> aliases_;
+    std::map<std::string, std::string> canonical_;  // every name of a key -> its first name
     std::set<std::string> switches_;
     int positionals_ = 0;
-    std::vector<std::string> given_;
+    std::set<std::string> given_;  // first names of the keys on the command line
     std::unique_ptr<cv::CommandLineParser> parser_;
 };
 
