@@ -14,21 +14,15 @@ grep -q '"width": 868, "height": 600' "$out/lines.json" || fail "JSON lacks the 
 n=$(grep -o '\[[-0-9.]*, [-0-9.]*, [-0-9.]*, [-0-9.]*, [0-9.]*\]' "$out/lines.json" | wc -l)
 [ "$n" -gt 10 ] || fail "JSON holds only $n segments"
 
-check_refused() {  # args: description, then the command
-  local what=$1; shift
-  "$@" >/dev/null 2>"$out/err" && fail "$what: exit 0"
-  [ "$(wc -l <"$out/err")" -eq 1 ] || fail "$what: message is not one line: $(cat "$out/err")"
-  grep -q '^mlsd_detect: ' "$out/err" || fail "$what: unexpected message $(cat "$out/err")"
-}
-check_refused "missing model" "$cli" --model "$out/none.onnx" --input "$data/images/building.jpg"
-check_refused "not ONNX" "$cli" --model "$out/lines.json" --input "$data/images/building.jpg"
-check_refused "missing image" "$cli" --model "$models/mlsd_320x320_tiny.onnx" --input "$out/none.png"
-check_refused "bad number" "$cli" --model "$models/mlsd_320x320_tiny.onnx" --score abc
-check_refused "bad score" "$cli" --model "$models/mlsd_320x320_tiny.onnx" --input "$data/images/building.jpg" --score 2
-check_refused "unknown flag" "$cli" --model "$models/mlsd_320x320_tiny.onnx" --frobnicate
-check_refused "missing value" "$cli" --model
-check_refused "stray argument" "$cli" --model "$models/mlsd_320x320_tiny.onnx" "$data/images/building.jpg"
-check_refused "bad number, = form" "$cli" --model="$models/mlsd_320x320_tiny.onnx" --topk=12abc
+check_refused "missing model" mlsd_detect "$cli" --model "$out/none.onnx" --input "$data/images/building.jpg"
+check_refused "not ONNX" mlsd_detect "$cli" --model "$out/lines.json" --input "$data/images/building.jpg"
+check_refused "missing image" mlsd_detect "$cli" --model "$models/mlsd_320x320_tiny.onnx" --input "$out/none.png"
+check_refused "bad number" mlsd_detect "$cli" --model "$models/mlsd_320x320_tiny.onnx" --score abc
+check_refused "bad score" mlsd_detect "$cli" --model "$models/mlsd_320x320_tiny.onnx" --input "$data/images/building.jpg" --score 2
+check_refused "unknown flag" mlsd_detect "$cli" --model "$models/mlsd_320x320_tiny.onnx" --frobnicate
+check_refused "missing value" mlsd_detect "$cli" --model
+check_refused "stray argument" mlsd_detect "$cli" --model "$models/mlsd_320x320_tiny.onnx" "$data/images/building.jpg"
+check_refused "bad number, = form" mlsd_detect "$cli" --model="$models/mlsd_320x320_tiny.onnx" --topk=12abc
 
 # cv::CommandLineParser's --key=value form gives what --key value gives.
 "$cli" --model="$models/mlsd_320x320_tiny.onnx" --input="$data/images/building.jpg" --json="$out/eq.json" --score=0.10 \

@@ -15,3 +15,12 @@ require_data() {
 
 # fail MESSAGE: the check's one FAIL line, exit 1.
 fail() { echo "FAIL: $*"; exit 1; }
+
+# check_refused DESCRIPTION TOOL COMMAND...: COMMAND must fail with one line on stderr that
+# starts with "TOOL: " (kept in $out/err; the caller's $out is its work folder).
+check_refused() {
+  local what=$1 tool=$2; shift 2
+  "$@" >/dev/null 2>"${out:?}/err" && fail "$what: exit 0"
+  [ "$(wc -l <"$out/err")" -eq 1 ] || fail "$what: message is not one line: $(cat "$out/err")"
+  grep -q "^$tool: " "$out/err" || fail "$what: unexpected message $(cat "$out/err")"
+}

@@ -8,12 +8,6 @@ what=$1; cli=$2; check=$3; models=${MLSD_MODELS_DIR:-$4}; data=${MLSD_TEST_DATA_
 out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
 large=$models/mlsd_512x512_large.onnx
 
-check_refused() {  # args: description, tool name, then the command
-  local what=$1 tool=$2; shift 2
-  "$@" >/dev/null 2>"$out/err" && fail "$what: exit 0"
-  [ "$(wc -l <"$out/err")" -eq 1 ] || fail "$what: message is not one line: $(cat "$out/err")"
-  grep -q "^$tool: " "$out/err" || fail "$what: unexpected message $(cat "$out/err")"
-}
 # A uniform grey 96 x 64 image (binary PGM): no line, no square.
 blank() { { printf 'P5 96 64 255\n'; head -c $((96 * 64)) /dev/zero | tr '\0' '\200'; } >"$1"; }
 
