@@ -59,7 +59,10 @@ for t in model_loader decode; do
     grep -E "^(#[0-9]+ +DONE|stat::number_of_executed_units|stat::average_exec_per_sec|==[0-9]+==ERROR|SUMMARY|INFO: Running with)" || true
   # libFuzzer exits non-zero and leaves crash_* files on a finding.
   if ls "$build"/crash_${t}_* >/dev/null 2>&1; then
-    echo "reliability: fuzz_$t found a crash: $(ls "$build"/crash_${t}_*)"; exit 1
+    crash=$(ls "$build"/crash_${t}_* | head -1)
+    echo "reliability: fuzz_$t found a crash: $crash; its report:"
+    "$build/modules/mlsd/fuzz/fuzz_$t" -rss_limit_mb=4096 "$crash" 2>&1 | grep -Ev "^(INFO|Running|Executed|\*\*\*)" | head -40 || true
+    exit 1
   fi
 done
 echo "reliability: passed"

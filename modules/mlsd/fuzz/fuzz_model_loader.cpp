@@ -9,6 +9,7 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <vector>
 
@@ -36,11 +37,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         net.setInput(blob);
         cv::Mat out = net.forward(info.outputName);
         if (out.dims != 4 || out.size[1] != 16)
+        {
+            std::fprintf(stderr, "fuzz_model_loader: a loaded model gave a %d-dimensional output\n", out.dims);
             std::abort();
+        }
     }
-    catch (const cv::Exception&)
+    catch (const cv::Exception& e)
     {
-        std::abort();  // the loader accepted a graph cv::dnn cannot run
+        // The loader accepted a graph cv::dnn cannot run: say why before the crash report.
+        std::fprintf(stderr, "fuzz_model_loader: a loaded model failed to run: %s\n", e.what());
+        std::abort();
     }
     return 0;
 }

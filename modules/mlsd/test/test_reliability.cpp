@@ -273,6 +273,32 @@ TEST(Mlsd_HostileModel, pad_with_an_unknown_mode)
     EXPECT_NE(msg.find("has mode 'coFlaant'"), std::string::npos) << msg;
 }
 
+// Regression (its input is kept in fuzz/corpus/model_loader): two initializers of one name,
+// a 3x3 and a 1x1 weight; the loader checked a Conv against one and cv::dnn built it from the
+// other, and asserted at the first forward pass.
+TEST(Mlsd_HostileModel, a_tensor_name_defined_twice)
+{
+    std::string msg;
+    onnx::ModelProto w = officialTiny();
+    auto* g = w.mutable_graph();
+    std::string weight3x3, weight1x1;
+    for (const auto& t : g->initializer())
+        if (t.dims_size() == 4 && t.dims(2) == 3 && weight3x3.empty()) weight3x3 = t.name();
+        else if (t.dims_size() == 4 && t.dims(2) == 1 && weight1x1.empty()) weight1x1 = t.name();
+    ASSERT_FALSE(weight3x3.empty() || weight1x1.empty());
+    for (auto& t : *g->mutable_initializer())
+        if (t.name() == weight1x1) t.set_name(weight3x3);
+    EXPECT_FALSE(loadsOrExplains(serialize(w), &msg));
+    EXPECT_NE(msg.find("tensor '" + weight3x3 + "' is defined twice"), std::string::npos) << msg;
+
+    // A node that writes a name an earlier node wrote.
+    onnx::ModelProto o = officialTiny();
+    g = o.mutable_graph();
+    g->mutable_node(12)->set_output(0, g->node(10).output(0));
+    EXPECT_FALSE(loadsOrExplains(serialize(o), &msg));
+    EXPECT_NE(msg.find("writes '" + g->node(10).output(0) + "', which is already defined"), std::string::npos) << msg;
+}
+
 TEST(Mlsd_HostileModel, cycle_and_dangling_input)
 {
     onnx::ModelProto cyc = officialTiny();

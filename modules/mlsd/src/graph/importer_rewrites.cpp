@@ -272,14 +272,19 @@ private:
 
     bool isConst(const std::string& name) const { return consts.count(name) != 0; }
 
-    // Nodes must be topologically sorted (the ONNX rule); this also rejects cycles and inputs
-    // that nothing produces, which the importer would otherwise meet half-way.
+    // Nodes must be topologically sorted and every tensor defined once (the ONNX rules); this
+    // also rejects cycles and inputs that nothing produces, which the importer would otherwise
+    // meet half-way. A name defined twice would let the checks here read one tensor and cv::dnn
+    // another (two initializers 'w', a node output named like a constant).
     void checkTopology()
     {
         std::unordered_set<std::string> known;
-        for (const auto& kv : consts) known.insert(kv.first);
+        for (const auto& t : graph.initializer())
+            if (!known.insert(t.name()).second)
+                fail(modelName, "tensor '" + t.name() + "' is defined twice");
+        // A graph input may also be listed as an initializer (its default value).
         for (const auto& in : graph.input()) known.insert(in.name());
-        known.insert("");  // an omitted optional input
+        known.insert("");  // an omitted optional input or output
         for (const auto& n : graph.node())
         {
             for (const auto& in : n.input())
@@ -287,7 +292,9 @@ private:
                     fail(modelName, "node '" + n.name() + "' (" + n.op_type() + ") reads '" + in +
                                    "', which no earlier node produces (dangling input or a cycle)");
             for (const auto& out : n.output())
-                known.insert(out);
+                if (!known.insert(out).second && !out.empty())
+                    fail(modelName, "node '" + n.name() + "' (" + n.op_type() + ") writes '" + out +
+                                   "', which is already defined");
         }
         for (const auto& out : graph.output())
             if (!known.count(out.name()))
