@@ -67,10 +67,13 @@ if(TARGET mlsd_eval)
     mlsd_add_check(Mlsd_Eval.reproduces_official_sap_${key}_${preset} eval eval_check $<TARGET_FILE:mlsd_eval>
                    ${models} ${data} ${args})
   endforeach()
-  # Params::precision = PRECISION_INT16: sAP10 within 0.5 of FP32 on the same set, both printed.
-  foreach(key 320x320_tiny 320x320_large 512x512_tiny 512x512_large)
-    mlsd_add_check(Mlsd_Eval.int16_sap_within_half_a_point_of_fp32_${key} eval precision_check $<TARGET_FILE:mlsd_eval>
-                   ${models} ${data} ${key})
+  # Params::precision = PRECISION_INT16 and PRECISION_BF16: sAP10 within 0.5 of FP32 on the same
+  # set, both printed (skipped where the CPU lacks the precision).
+  foreach(precision int16 bf16)
+    foreach(key 320x320_tiny 320x320_large 512x512_tiny 512x512_large)
+      mlsd_add_check(Mlsd_Eval.${precision}_sap_within_half_a_point_of_fp32_${key} eval precision_check $<TARGET_FILE:mlsd_eval>
+                     ${models} ${data} ${key} ${precision})
+    endforeach()
   endforeach()
 endif()
 

@@ -2,7 +2,7 @@
 // modules/mlsd/perf, besides). Every time is a median over --runs after 3 warm-ups, and what is
 // compared is timed alternately in one loop, so that a noisy machine moves both alike.
 //   mlsd_speed [--what compare] --threads T --runs N --image IMG --dump-dir DIR [--profile K]
-//              [--per-layer 1] [--precision fp32|int16] [--extras 0]
+//              [--per-layer 1] [--precision fp32|int16|bf16] [--extras 0]
 //     The C++ half of scripts/speed_compare.sh. For each released model: detect() and its parts,
 //     the network as detect() runs it against cv::dnn's own layers, its FLOPs, the costliest
 //     layers (cv::dnn::Net::getPerfProfile), and the official NHWC input blob written for ONNX
@@ -212,7 +212,7 @@ const char* kKeys =
     "{dump-dir  |         | compare: write the official NHWC input blobs here, for ONNX Runtime }"
     "{profile   | 5       | compare: how many of the costliest layers to list per model }"
     "{per-layer | 0       | compare: 1 adds a record per fast convolution layer }"
-    "{precision | fp32    | compare: fp32 or int16 (Params::precision) }"
+    "{precision | fp32    | compare: fp32, int16 or bf16 (Params::precision) }"
     "{extras    | 1       | compare: 0 leaves out the aspect-ratio, LSD and FLD records }";
 
 const char* kAbout = "mlsd_speed: timings of detect() and its parts, as records for the scripts that make doc/performance.md's tables.";
@@ -226,12 +226,10 @@ int main(int argc, char** argv)
     const std::string what = cl.text("what"), imagePath = cl.text("image"), dumpDir = cl.text("dump-dir");
     const int threads = int(cl.number("threads")), runs = int(cl.number("runs")), profile = int(cl.number("profile"));
     const bool perLayer = cl.number("per-layer") == 1, extras = cl.number("extras") == 1;
-    if (cl.text("precision") != "fp32" && cl.text("precision") != "int16")
-        app::die("--precision must be fp32 or int16", 2);
+
     if (what != "compare" && what != "photo" && what != "decode")
         app::die("--what must be compare, photo or decode", 2);
-    const int precision = cl.text("precision") == "int16" ? cv::mlsd::LineSegmentDetector::PRECISION_INT16
-                                                          : cv::mlsd::LineSegmentDetector::PRECISION_FP32;
+    const int precision = app::precisionNamed(cl.text("precision"));
     if (threads < 1 || runs < 1)
         app::die("--threads and --runs must be >= 1", 2);
     cv::setNumThreads(threads);
@@ -260,7 +258,7 @@ int main(int argc, char** argv)
         const cv::mlsd::detail::FastConvolutionSettings fast = cv::mlsd::detail::fastConvolutionSettingsFor(params);
         const std::string kernel = fast.kernelName();
         std::printf("kernel %s\n", kernel.empty() ? "none" : kernel.c_str());
-        std::printf("precision %s\n", precision == cv::mlsd::LineSegmentDetector::PRECISION_INT16 ? "int16" : "fp32");
+        std::printf("precision %s\n", app::precisionName(precision));
         for (const char* key : kModelKeys)
         {
             const std::string path = models + "/mlsd_" + key + ".onnx";

@@ -1,5 +1,5 @@
 // What the command-line tools share besides the command line (command_line.hpp): reading an
-// image, OpenCV's log, JSON strings, drawing squares.
+// image, OpenCV's log, the precision names, JSON strings, drawing squares.
 
 #ifndef MLSD_APP_UTILS_HPP
 #define MLSD_APP_UTILS_HPP
@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/core/utils/logger.hpp>
+#include "opencv2/mlsd.hpp"
 #include "command_line.hpp"
 
 #include <algorithm>
@@ -24,6 +25,25 @@ inline void quietOpenCV(int threads)
     cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
     if (threads >= 0)
         cv::setNumThreads(threads);
+}
+
+//! What --precision takes: LineSegmentDetector::Precision by the names the tools give them.
+const char* const kPrecisionNames[] = {"fp32", "int16", "bf16"};
+
+//! Params::precision for --precision @p name, or exit 2 with a one-line message.
+inline int precisionNamed(const std::string& name)
+{
+    for (int i = 0; i < 3; i++)
+        if (name == kPrecisionNames[i])
+            return i;
+    die("unknown precision '" + name + "' (known: fp32, int16, bf16)", 2);
+    return 0;
+}
+
+//! The --precision name of Params::precision @p precision.
+inline const char* precisionName(int precision)
+{
+    return precision >= 0 && precision < 3 ? kPrecisionNames[precision] : "unknown";
 }
 
 //! The image at @p path as BGR, or exit with a one-line message.

@@ -4,7 +4,7 @@
 //   mlsd_detect --model M.onnx [--input IMG] [--output out.png] [--json out.json] [--line-map map.png]
 //               [--squares] [--top-squares N] [--preset official|controlnet] [--score 0.1] [--length-map 10]
 //               [--topk 200] [--no-clip] [--size S] [--aspect] [--repeat N] [--threads T] [--kernel K]
-//               [--precision fp32|int16]
+//               [--precision fp32|int16|bf16]
 //   mlsd_detect --model M.onnx --input DIR --output DIR [--jobs N] [--shard i/n]
 //               [--json-lines out.jsonl] [--line-map] [--no-draw] [--squares] ...
 //
@@ -57,7 +57,7 @@ std::string keys()
         "{aspect       | false | run at the image's aspect ratio (longer side kept) instead of stretching }"
         "{repeat       | 0     | time N detect() calls after 3 warm-ups; prints 'median_ms: <v>' last }"
         "{threads      | -1    | cv::setNumThreads(T) before detecting (folder mode with --jobs > 1: default 1) }"
-        "{precision    | fp32  | fp32 or int16 (Params::precision: the 3x3 convolutions on 16-bit integers, lossy, needs AVX-512 VNNI; doc/performance.md has its speed and accuracy) }"
+        "{precision    | fp32  | fp32, int16 or bf16 (Params::precision: int16 the 3x3 convolutions on 16-bit integers, needs AVX-512 VNNI; bf16 the 3x3 and 1x1 ones on AMX tiles, needs AMX-BF16; both lossy, doc/performance.md has their speed and accuracy) }"
         "{kernel       |       | the fast convolution's kernel (Params::fastConvolutionKernel): auto (default), stock (cv::dnn's own layers), or one this build and CPU have:" + kernels + " }"
         "{jobs         | 1     | folder mode: N detectors on N threads }"
         "{shard        | 0/1   | folder mode: only every n-th image from the i-th (i/n, 0 <= i < n), for splitting a dataset across machines }"
@@ -131,10 +131,7 @@ int main(int argc, char** argv)
         params.fastConvolution = false;
     else if (!kernel.empty())
         params.fastConvolutionKernel = kernel;
-    if (precision == "int16")
-        params.precision = cv::mlsd::LineSegmentDetector::PRECISION_INT16;
-    else if (precision != "fp32")
-        die("unknown precision '" + precision + "' (known: fp32, int16)", 2);
+    params.precision = app::precisionNamed(precision);
     // Flags that change the preset's values.
     if (cl.has("score")) params.scoreThreshold = float(cl.number("score"));
     if (cl.has("length-map")) params.lengthThreshold = float(2.0 * cl.number("length-map"));
@@ -252,7 +249,7 @@ int main(int argc, char** argv)
             std::sort(ms.begin(), ms.end());
             const double median = ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
             std::printf("kernel: %s\nprecision: %s\nthreads: %d\nmedian_ms: %.3f\n", kernelName(params).c_str(),
-                        params.precision == cv::mlsd::LineSegmentDetector::PRECISION_INT16 ? "int16" : "fp32", cv::getNumThreads(), median);
+                        app::precisionName(params.precision), cv::getNumThreads(), median);
         }
     }
     catch (const cv::Exception& e)

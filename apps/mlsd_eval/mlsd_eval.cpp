@@ -60,7 +60,7 @@ const char* kKeys =
     "{refine          | false   | average end points over the centre's 3x3 neighbours (Params::refineEndpoints) }"
     "{aspect          | false   | run at the image's aspect ratio (Params::keepAspectRatio) }"
     "{size            | 0       | run the network at S x S instead of the model's size (Params::inputSize) }"
-    "{precision       | fp32    | fp32 or int16 (Params::precision) }"
+    "{precision       | fp32    | fp32, int16 or bf16 (Params::precision) }"
     "{predictions     |         | evaluate saved predictions: an array of objects with filename, lines and scores }"
     "{method          |         | lsd: cv::createLineSegmentDetector (ranked by NFA, LSD_REFINE_ADV); fld: cv::ximgproc::createFastLineDetector (ranked by length) }"
     "{predictions-out |         | save the predictions evaluated, in the --predictions form }";
@@ -153,8 +153,7 @@ int main(int argc, char** argv)
         die("--images is required with --model and --method", 2);
     if (preset != "default" && preset != "official" && preset != "display" && preset != "eval")
         die("--preset must be default, official (display) or eval", 2);
-    if (precision != "fp32" && precision != "int16")
-        die("--precision must be fp32 or int16", 2);
+    const int precisionValue = app::precisionNamed(precision);
     if (!method.empty() && method != "lsd" && method != "fld")
         die("--method must be lsd or fld", 2);
 #ifndef MLSD_WITH_XIMGPROC
@@ -228,7 +227,7 @@ int main(int argc, char** argv)
                 p.refineEndpoints = refine;
                 p.keepAspectRatio = aspect;
                 if (size > 0) p.inputSize = cv::Size(size, size);
-                if (precision == "int16") p.precision = cv::mlsd::LineSegmentDetector::PRECISION_INT16;
+                p.precision = precisionValue;
                 mlsd = cv::mlsd::createLineSegmentDetector(model, p);
             }
             else if (method == "lsd")

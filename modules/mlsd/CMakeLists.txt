@@ -5,6 +5,8 @@ set(the_description "M-LSD: deep line segment detection through cv::dnn")
 # (src/layers/fast_convolution_kernels.cpp): ocv_add_dispatched_file inside an OpenCV tree,
 # cmake/mlsd_dispatch.cmake standalone. The INT16 kernel (fast_convolution_int16.simd.hpp) needs
 # VNNI: its one build is AVX512_ICL (inside an OpenCV tree, where OpenCV's CPU_DISPATCH has it).
+# The BF16 kernel (fast_convolution_bf16.simd.hpp) runs on AMX tiles, which no dispatch mode
+# names: its one build is AVX512_SKX, and the dispatcher checks the CPU for AMX itself.
 set(mlsd_dispatch_modes SSE4_1 AVX2 AVX512_SKX)
 # The pre-processing's area resize (src/area_resize.simd.hpp): the wider the vector, the more
 # source rows at once.
@@ -23,6 +25,7 @@ if(COMMAND ocv_define_module)
   endif()
   ocv_add_dispatched_file(layers/fast_convolution ${mlsd_dispatch_modes})
   ocv_add_dispatched_file(layers/fast_convolution_int16 AVX512_ICL)
+  ocv_add_dispatched_file(layers/fast_convolution_bf16 AVX512_SKX)
   ocv_add_dispatched_file(area_resize ${mlsd_area_resize_modes})
   ocv_add_module(mlsd opencv_core opencv_imgproc opencv_dnn OPTIONAL opencv_imgcodecs WRAP python)
   ocv_glob_module_sources()
@@ -52,6 +55,8 @@ mlsd_add_dispatched_file(mlsd layers/fast_convolution
   DISPATCHER src/layers/fast_convolution_kernels.cpp MODES ${mlsd_dispatch_modes})
 mlsd_add_dispatched_file(mlsd layers/fast_convolution_int16
   DISPATCHER src/layers/fast_convolution_kernels.cpp MODES AVX512_ICL)
+mlsd_add_dispatched_file(mlsd layers/fast_convolution_bf16
+  DISPATCHER src/layers/fast_convolution_kernels.cpp MODES AVX512_SKX)
 mlsd_add_dispatched_file(mlsd area_resize DISPATCHER src/area_resize.cpp MODES ${mlsd_area_resize_modes})
 target_include_directories(mlsd
   PUBLIC

@@ -32,12 +32,14 @@ from . import _mlsd
 LineSegmentDetector_Params = LineSegmentDetector.Params
 LineSegmentDetector_PRECISION_FP32 = LineSegmentDetector.PRECISION_FP32
 LineSegmentDetector_PRECISION_INT16 = LineSegmentDetector.PRECISION_INT16
+LineSegmentDetector_PRECISION_BF16 = LineSegmentDetector.PRECISION_BF16
 
 __all__ = [
     "ControlNetAnnotator",
     "LineSegmentDetector",
     "LineSegmentDetector_PRECISION_FP32",
     "LineSegmentDetector_PRECISION_INT16",
+    "LineSegmentDetector_PRECISION_BF16",
     "LineSegmentDetector_Params",
     "SquareParams",
     "controlNetInputSize",

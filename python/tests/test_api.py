@@ -39,6 +39,7 @@ def test_params_defaults_and_presets():
     # cv2's spellings of the nested names.
     assert mlsd.LineSegmentDetector_Params is mlsd.LineSegmentDetector.Params
     assert mlsd.LineSegmentDetector_PRECISION_INT16 == mlsd.LineSegmentDetector.PRECISION_INT16 == 1
+    assert mlsd.LineSegmentDetector_PRECISION_BF16 == mlsd.LineSegmentDetector.PRECISION_BF16 == 2
 
 
 def test_error_is_cv2_error():

@@ -51,7 +51,8 @@ struct CV_EXPORTS FastConvolutionSettings
     //! cv::dnn's own layers, nothing routed.
     const fast_convolution::Kernel* kernel = nullptr;
     //! LineSegmentDetector::Precision: PRECISION_INT16 runs the stride-1 3x3 layers on 16-bit
-    //! integers (needs a kernel and int16Available()); the other layers stay FP32.
+    //! integers (needs a kernel and int16Available()), PRECISION_BF16 the stride-1 3x3 and 1x1
+    //! layers on AMX tiles (needs a kernel and bf16Available()); the other layers stay FP32.
     int precision = LineSegmentDetector::PRECISION_FP32;
 
     //! The kernel's name as fastConvolutionKernels() lists it, "" for cv::dnn's own layers.
@@ -65,8 +66,8 @@ struct CV_EXPORTS FastConvolutionSettings
 //! case-insensitive), or none (cv::dnn's own layers) with fastConvolution off, another backend or
 //! target, or "auto" where only the scalar reference runs. Throws cv::Exception: StsNotImplemented
 //! (listing what there is) for a kernel this build or CPU does not have, StsOutOfRange for an
-//! unknown precision, StsNotImplemented for PRECISION_INT16 without a kernel or without
-//! int16Available().
+//! unknown precision, StsNotImplemented for PRECISION_INT16 (PRECISION_BF16) without a kernel
+//! or without int16Available() (bf16Available()).
 CV_EXPORTS FastConvolutionSettings fastConvolutionSettingsFor(const LineSegmentDetector::Params& p);
 
 //! Reads, parses, rewrites and imports @p path into a ready cv::dnn::Net. With a kernel in
@@ -103,6 +104,9 @@ CV_EXPORTS std::vector<std::string> fastConvolutionKernels();
 
 //! Whether this build and CPU run PRECISION_INT16 (AVX-512 VNNI).
 CV_EXPORTS bool int16Available();
+
+//! Whether this build and CPU run PRECISION_BF16 (AMX-BF16, the tile state granted by the OS).
+CV_EXPORTS bool bf16Available();
 
 //! line_segment_detector.cpp: throws cv::Exception (StsOutOfRange) naming the first field of @p p
 //! out of its range.

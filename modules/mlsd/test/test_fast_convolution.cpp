@@ -10,6 +10,7 @@
 #include "test_onnx_builder.hpp"
 
 #include "../src/mlsd_stages.hpp"
+#include "../src/layers/fast_convolution.hpp"
 
 #include <opencv2/dnn.hpp>
 
@@ -145,6 +146,31 @@ std::vector<float> initializer(const onnx::ModelProto& m, const std::string& nam
     return std::vector<float>();
 }
 
+// Case @p c on random input (reaching the clip of a Clip6): cv::dnn's own convolution and the
+// routed layer with the reduced @p precision, for the tests of INT16 and BF16.
+struct ReducedRun
+{
+    onnx::ModelProto stock;
+    Mat input, ref, got;
+};
+
+ReducedRun runReduced(const ConvCase& c, int precision)
+{
+    ReducedRun r;
+    r.input.create(std::vector<int>{1, c.cin, c.h, c.w}, CV_32F);
+    const float range = c.activation == "Clip6" ? 30.f : 3.f;
+    randu(r.input, -range, range);
+    r.stock = convModel(c);
+    r.ref = forward(r.stock, r.input);
+    onnx::ModelProto routed = r.stock;
+    EXPECT_EQ(cv::mlsd::detail::routeFastConvolutions(routed), 1);
+    std::vector<std::string> types;
+    r.got = forward(routed, r.input, &types, settingsFor("auto", precision));
+    EXPECT_EQ(std::count(types.begin(), types.end(), "MlsdFastConvolution"), 1);
+    EXPECT_EQ(r.got.size, r.ref.size);
+    return r;
+}
+
 // PRECISION_INT16 (3x3 layers; the 1x1 ones stay FP32): the layer against the same quantisation
 // worked out here in 64-bit integers (the scales chosen as fast_convolution_layer.cpp documents
 // them), to float rounding; and against cv::dnn's FP32 convolution within what 14-bit data allow.
@@ -155,15 +181,10 @@ TEST_P(Mlsd_FastConvolution, int16_matches_its_quantisation_and_cv_dnn)
         return;
     if (!cv::mlsd::detail::int16Available())
         MLSD_SKIP("PRECISION_INT16: this build or CPU has no AVX-512 VNNI");
-    Mat input(std::vector<int>{1, c.cin, c.h, c.w}, CV_32F);
-    const float range = c.activation == "Clip6" ? 30.f : 3.f;
-    randu(input, -range, range);
-    const onnx::ModelProto stock = convModel(c);
-    const Mat ref = forward(stock, input);
-    onnx::ModelProto routed = stock;
-    ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(routed), 1);
-    const Mat got = forward(routed, input, nullptr, settingsFor("auto", cv::mlsd::LineSegmentDetector::PRECISION_INT16));
-    ASSERT_EQ(got.size, ref.size);
+    const ReducedRun run = runReduced(c, cv::mlsd::LineSegmentDetector::PRECISION_INT16);
+    ASSERT_FALSE(HasFailure());
+    const Mat &input = run.input, &ref = run.ref, &got = run.got;
+    const onnx::ModelProto& stock = run.stock;
 
     const double maxRef = cv::norm(ref, NORM_INF);
     const double err = cv::norm(ref, got, NORM_INF);
@@ -223,6 +244,85 @@ TEST_P(Mlsd_FastConvolution, int16_matches_its_quantisation_and_cv_dnn)
     EXPECT_LE(cv::norm(expected, got, NORM_INF), 1e-5 * std::max(1.0, maxRef)) << c << ": against its own quantisation";
 }
 
+// bfloat16 as the BF16 kernel rounds (to nearest even), back in a float.
+float roundedToBf16(float x)
+{
+    uint32_t u;
+    std::memcpy(&u, &x, sizeof(u));
+    u = (u + 0x7FFFu + ((u >> 16) & 1u)) & 0xFFFF0000u;
+    std::memcpy(&x, &u, sizeof(u));
+    return x;
+}
+
+// PRECISION_BF16 (3x3 and 1x1 layers): the layer against the same arithmetic worked out here in
+// double (inputs and weights split into two bfloat16 each, x = hi + lo, the products hi hi,
+// lo hi and hi lo, exact; sums in any order: FP32 rounding apart), and against cv::dnn's FP32
+// convolution within what the split's 16 significant bits allow.
+TEST_P(Mlsd_FastConvolution, bf16_matches_its_rounding_and_cv_dnn)
+{
+    const ConvCase c = GetParam();
+    if (!cv::mlsd::detail::bf16Available())
+        MLSD_SKIP("PRECISION_BF16: this build, CPU or OS has no AMX-BF16");
+    const ReducedRun run = runReduced(c, cv::mlsd::LineSegmentDetector::PRECISION_BF16);
+    ASSERT_FALSE(HasFailure());
+    const Mat &input = run.input, &ref = run.ref, &got = run.got;
+    const onnx::ModelProto& stock = run.stock;
+
+    const double maxRef = cv::norm(ref, NORM_INF);
+    const double err = cv::norm(ref, got, NORM_INF);
+    if (!cv::mlsd::detail::fast_convolution::bf16TilesPay(c.k * c.k, c.cin, c.cout))
+    {
+        // A narrow 1x1: left to the FP32 kernel.
+        EXPECT_LE(err, 2e-5 * std::max(1.0, maxRef)) << c << ": a layer left FP32, against cv::dnn's";
+        return;
+    }
+    EXPECT_LE(err, 2e-4 * std::max(1.0, maxRef)) << c << ": against cv::dnn's FP32 convolution";
+    std::printf("[ bf16 ] %-28s max |bf16 - fp32| %.2e of max |fp32| %.2f\n", convCaseName(testing::TestParamInfo<ConvCase>(c, 0)).c_str(),
+                err, maxRef);
+    if (c.h * c.w > 64 * 64)
+        return;  // the emulation below is plain loops: the small cases cover every path
+
+    const int taps = c.k * c.k, H = c.h, W = c.w, d = c.k == 3 ? c.dilation : 0;
+    const std::vector<float> w = initializer(stock, "w"), b = initializer(stock, "b");
+    std::vector<float> xh(input.total()), xl(input.total());
+    for (size_t i = 0; i < xh.size(); i++)
+    {
+        xh[i] = roundedToBf16(input.ptr<float>()[i]);
+        xl[i] = roundedToBf16(input.ptr<float>()[i] - xh[i]);
+    }
+    Mat expected(got.dims, got.size.p, CV_32F);
+    double largestSum = 0;  // of |products|: the FP32 sums' rounding scales with it
+    for (int o = 0; o < c.cout; o++)
+        for (int y = 0; y < H; y++)
+            for (int x = 0; x < W; x++)
+            {
+                double acc = 0, magnitude = 0;
+                for (int ci = 0; ci < c.cin; ci++)
+                    for (int k = 0; k < taps; k++)
+                    {
+                        const int yy = y + (k / c.k - c.k / 2) * d, xx = x + (k % c.k - c.k / 2) * d;
+                        if (yy >= 0 && yy < H && xx >= 0 && xx < W)
+                        {
+                            const float wv = w[(size_t(o) * c.cin + ci) * taps + k], wh = roundedToBf16(wv), wl = roundedToBf16(wv - wh);
+                            const size_t i = (size_t(ci) * H + yy) * W + xx;
+                            const double prod = double(wh) * xh[i] + double(wh) * xl[i] + double(wl) * xh[i];
+                            acc += prod;
+                            magnitude += std::abs(prod);
+                        }
+                    }
+                largestSum = std::max(largestSum, magnitude);
+                float v = float(acc + b[o]);
+                if (!c.activation.empty())
+                    v = std::max(v, 0.f);
+                if (c.activation == "Clip6")
+                    v = std::min(v, 6.f);
+                if (c.residual)
+                    v += input.ptr<float>()[(size_t(o) * H + y) * W + x];
+                expected.ptr<float>()[(size_t(o) * H + y) * W + x] = v;
+            }
+    EXPECT_LE(cv::norm(expected, got, NORM_INF), 1e-6 * std::max(1.0, largestSum)) << c << ": against its own rounding";
+}
+
 // "in64_out64_40x40_k3d1_Relu": what a case is, in its test name (scripts/cross_arm64.sh leaves
 // the 160 x 160 ones out under the emulator).
 std::string convCaseName(const testing::TestParamInfo<ConvCase>& info)
@@ -235,7 +335,9 @@ std::string convCaseName(const testing::TestParamInfo<ConvCase>& info)
 
 // Direct 3x3 (plain, dilated, channel counts off the 8-channel blocking, odd sizes), Winograd
 // (128 -> 128 at 40 x 40 and odd 41 x 43 by the channel rule, at 160 x 160 and odd by the area
-// rule), 1x1 with and without a partial last tile, and each path with a residual Add fused.
+// rule), 1x1 with and without a partial last tile, and each path with a residual Add fused. The
+// last three are 1x1 layers PRECISION_BF16 runs on tiles (channels off its 32-channel groups,
+// outputs off its 32-channel steps); the narrower ones stay FP32 there.
 INSTANTIATE_TEST_CASE_P(Layers, Mlsd_FastConvolution, testing::Values(
     ConvCase{64, 64, 40, 40, 3, 1, "Relu"},
     ConvCase{20, 13, 17, 23, 3, 1, ""},
@@ -249,7 +351,10 @@ INSTANTIATE_TEST_CASE_P(Layers, Mlsd_FastConvolution, testing::Values(
     ConvCase{24, 10, 7, 11, 1, 1, ""},
     ConvCase{64, 64, 33, 35, 3, 1, "Relu", true},
     ConvCase{128, 128, 162, 160, 3, 1, "Relu", true},
-    ConvCase{24, 24, 13, 9, 1, 1, "", true}), convCaseName);
+    ConvCase{24, 24, 13, 9, 1, 1, "", true},
+    ConvCase{64, 40, 19, 21, 1, 1, "Relu"},
+    ConvCase{40, 136, 7, 9, 1, 1, "", false},
+    ConvCase{72, 72, 11, 10, 1, 1, "Relu", true}), convCaseName);
 
 // The stem: a 3x3 stride-2 convolution with auto_pad SAME_UPPER (as padIntoConvolution writes the
 // released models' stems) and ReLU6, 4 -> 32 channels, at an even size (no padding before) and an

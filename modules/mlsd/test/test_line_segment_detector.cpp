@@ -323,7 +323,7 @@ int errorCode(const std::function<void()>& f)
     return 0;
 }
 
-// Params::precision: an unknown value, or INT16 where it cannot run, is refused at create and at
+// Params::precision: an unknown value, or INT16 / BF16 where it cannot run, is refused at create and at
 // setParams, and the detector keeps working after a refused setParams.
 TEST(Mlsd_Params, a_precision_that_cannot_run_is_refused)
 {
@@ -345,20 +345,30 @@ TEST(Mlsd_Params, a_precision_that_cannot_run_is_refused)
     lsd->detect(img, before);
     const int code3 = errorCode([&] { lsd->setParams(bad); });
     EXPECT_EQ(code3, Error::StsOutOfRange);
-    Params int16;
-    int16.precision = cv::mlsd::LineSegmentDetector::PRECISION_INT16;
-    if (cv::mlsd::detail::int16Available())
+    // Each reduced precision runs where this build and CPU have it, and is refused elsewhere.
+    for (int precision : {int(cv::mlsd::LineSegmentDetector::PRECISION_INT16), int(cv::mlsd::LineSegmentDetector::PRECISION_BF16)})
     {
-        lsd->setParams(int16);
-        std::vector<Vec4f> reduced;
-        lsd->detect(img, reduced);
-        EXPECT_FALSE(reduced.empty());
-        lsd->setParams(Params());
-    }
-    else
-    {
-        const int code4 = errorCode([&] { lsd->setParams(int16); });
-        EXPECT_EQ(code4, Error::StsNotImplemented);
+        SCOPED_TRACE("precision " + std::to_string(precision));
+        Params reducedParams;
+        reducedParams.precision = precision;
+        const bool available = precision == cv::mlsd::LineSegmentDetector::PRECISION_INT16 ? cv::mlsd::detail::int16Available()
+                                                                                           : cv::mlsd::detail::bf16Available();
+        if (available)
+        {
+            lsd->setParams(reducedParams);
+            std::vector<Vec4f> reduced;
+            lsd->detect(img, reduced);
+            EXPECT_FALSE(reduced.empty());
+            lsd->setParams(Params());
+        }
+        else
+        {
+            const int code4 = errorCode([&] { lsd->setParams(reducedParams); });
+            EXPECT_EQ(code4, Error::StsNotImplemented);
+        }
+        stock.precision = precision;
+        const int code5 = errorCode([&] { cv::mlsd::createLineSegmentDetector(model, stock); });
+        EXPECT_EQ(code5, Error::StsNotImplemented);
     }
     lsd->detect(img, after);
     EXPECT_EQ(before, after);

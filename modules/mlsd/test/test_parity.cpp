@@ -6,8 +6,9 @@
 // (reference/mlsd_official_reference.json, produced as its README says). Each model runs with
 // every fast convolution kernel this build and CPU have (the scalar reference included) and with
 // cv::dnn's own layers ("stock"). "int16" is the best kernel with Params::precision =
-// PRECISION_INT16 (where the CPU has VNNI): lossy, so held to the reduced mode's own bar, 97% of
-// the segments matched within 1 px each way over all images, and its rates printed.
+// PRECISION_INT16 (where the CPU has VNNI), "bf16" with PRECISION_BF16 (where it has AMX-BF16):
+// lossy, so held to the reduced modes' own bar, 97% of the segments matched within 1 px each way
+// over all images, and their rates printed.
 
 #include "test_precomp.hpp"
 #include "../src/mlsd_stages.hpp"
@@ -65,6 +66,8 @@ std::vector<ParityCase> parityCases()
             cases.push_back(ParityCase(key, kernel));
         if (cv::mlsd::detail::int16Available())
             cases.push_back(ParityCase(key, "int16"));
+        if (cv::mlsd::detail::bf16Available())
+            cases.push_back(ParityCase(key, "bf16"));
     }
     return cases;
 }
@@ -87,9 +90,9 @@ TEST_P(Mlsd_Parity, matches_official_pipeline_on_shared_images)
     p.scoreThreshold = float(decodeNode["score_thr"]);
     p.lengthThreshold = 2.f * float(decodeNode["dist_thr"]);  // map px -> input px
     p.fastConvolution = kernel != "stock";
-    const bool reducedPrecision = kernel == "int16";
+    const bool reducedPrecision = kernel == "int16" || kernel == "bf16";
     if (reducedPrecision)
-        p.precision = cv::mlsd::LineSegmentDetector::PRECISION_INT16;
+        p.precision = kernel == "int16" ? cv::mlsd::LineSegmentDetector::PRECISION_INT16 : cv::mlsd::LineSegmentDetector::PRECISION_BF16;
     else if (p.fastConvolution)
         p.fastConvolutionKernel = kernel;
     Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(findModel("mlsd_" + key + ".onnx"), p);
@@ -129,8 +132,8 @@ TEST_P(Mlsd_Parity, matches_official_pipeline_on_shared_images)
                 key.c_str(), kernel.c_str(), total, totalMissing, matchedRef, matchedOurs);
     if (reducedPrecision)
     {
-        EXPECT_GE(matchedRef, 97.0) << key << " int16: reference segments with a match of ours within 1 px";
-        EXPECT_GE(matchedOurs, 97.0) << key << " int16: segments of ours with a reference match within 1 px";
+        EXPECT_GE(matchedRef, 97.0) << key << " " << kernel << ": reference segments with a match of ours within 1 px";
+        EXPECT_GE(matchedOurs, 97.0) << key << " " << kernel << ": segments of ours with a reference match within 1 px";
     }
 }
 

@@ -74,8 +74,15 @@ public:
             with one scale per output channel, bounded so that the 32-bit sums cannot overflow;
             FP32 outputs. The 1x1 convolutions and every other layer stay FP32. Lossy and opt-in:
             doc/performance.md ("Reduced precision") has its speed, its line parity and sAP against
-            FP32, and why not 8-bit data or BF16. */
-        PRECISION_INT16 = 1
+            FP32, and why not 8-bit data. */
+        PRECISION_INT16 = 1,
+        /** The stride-1 3x3 and the 1x1 convolutions as bfloat16 matrix products on Intel AMX
+            tiles (tdpbf16ps): inputs and weights rounded to bfloat16 (8 significant bits), sums
+            and outputs FP32. The stem and every other layer stay FP32. Lossy and opt-in, offered
+            only where the CPU has AMX-BF16 (Intel Xeon Sapphire Rapids and later): AVX512_BF16's
+            dot products alone measured no faster than FP32 on the CPUs tried (doc/performance.md,
+            "Reduced precision", has its speed, line parity and sAP). */
+        PRECISION_BF16 = 2
     };
 
     /** @brief Detection settings.
@@ -223,11 +230,12 @@ public:
             model. */
         CV_PROP_RW String fastConvolutionKernel;
 
-        /** #PRECISION_FP32 (default) or #PRECISION_INT16 (with #fastConvolution). INT16 needs a
-            CPU and build with AVX-512 VNNI (OpenCV's AVX512_ICL dispatch mode: Intel Ice Lake and
-            later server cores, AMD Zen 4 and later); elsewhere, with #fastConvolution off, or with
-            a backend or target other than OpenCV's CPU, it is refused with a cv::Exception
-            (StsNotImplemented). Changing it in setParams() re-imports the model. */
+        /** #PRECISION_FP32 (default), #PRECISION_INT16 or #PRECISION_BF16 (with #fastConvolution).
+            INT16 needs a CPU and build with AVX-512 VNNI (OpenCV's AVX512_ICL dispatch mode: Intel
+            Ice Lake and later server cores, AMD Zen 4 and later), BF16 one with AMX-BF16 (and a
+            Linux that grants the process the tile state); elsewhere, with #fastConvolution off,
+            or with a backend or target other than OpenCV's CPU, they are refused with a
+            cv::Exception (StsNotImplemented). Changing it in setParams() re-imports the model. */
         CV_PROP_RW int precision;
         //! @}
 

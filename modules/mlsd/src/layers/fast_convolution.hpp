@@ -165,6 +165,68 @@ struct Int16Kernel
     float (*absMax)(const float* x, size_t n);  //!< largest |x[i]|, NaNs left out
 };
 
+// BF16 convolution, stride-1 3x3 or 1x1, on AMX tiles (fast_convolution_bf16.simd.hpp): inputs
+// and weights split into two bfloat16 each, FP32 sums.
+struct Bf16Problem
+{
+    //! groups, groupStride words apart: per padded position its 32 channels as 16 words of
+    //! 2 x bf16 (the even channel in the low half); channels past cin zero
+    const uint32_t* input;
+    const uint32_t* inputLow;  //!< terms >= 2: the same of what bf16 leaves out of each input
+    size_t groupStride;
+    int groups;            //!< ceil(cin / 32)
+    int taps;              //!< 9 or 1
+    int offsets[9];        //!< as Problem::offsets
+    int terms;             //!< 1: x_hi w_hi; 2: + x_lo w_hi; 3: + x_hi w_lo
+    //! per block of 16 output channels, group and tap, a tile of 16 rows (pairs of input channels)
+    //! x 16 words (one per output channel: its weights of the pair, 2 x bf16): packed
+    //! [ceil(cout / blockChannels) * blockChannels / 16][groups][taps][16][16][2], zero past cout and cin
+    const uint16_t* weights;
+    const uint16_t* weightsLow;  //!< terms 3: the same of what bf16 leaves out of each weight
+    const float* bias;     //!< [ceil(cout / blockChannels) * blockChannels]
+    int cout;
+    float* output;         //!< as Problem::output
+    size_t outStride;
+    int activation;
+    const float* residual; //!< as Problem::residual
+    int outWidth, rowLen, outRows;  //!< as Problem's
+};
+
+// A layer's input as Bf16Problem::input's padded groups.
+struct Bf16ConvertJob
+{
+    const float* input;    //!< cin planes of height x width
+    int cin, height, width;
+    int pad;               //!< zero rows and columns around the planes: the dilation of a 3x3, 0 for a 1x1
+    int paddedWidth;       //!< width + 2 pad
+    size_t groupStride;    //!< words from one group to the next, 16 per padded position and slack
+    uint32_t* output;
+    uint32_t* outputLow;   //!< or nullptr: what bf16 leaves out of each input, alike
+};
+
+struct Bf16Kernel
+{
+    const char* name;
+    int tileSize;          //!< positions per tile of run()
+    int blockChannels;     //!< output channels per step: cout is padded to a multiple of it
+    void (*run)(const Bf16Problem& p, int tileBegin, int tileEnd);
+    //! jobs groups x (height + 1): a row of a group each, and each group's padding
+    void (*convert)(const Bf16ConvertJob& j, int jobBegin, int jobEnd);
+};
+
+//! Which stride-1 layers PRECISION_BF16 runs on tiles: every 3x3, and the 1x1 layers whose input
+//! fills the kernel's groups of 32 channels (or whose output is wide). The kernel converts each
+//! input into its two halves and pads the channels to whole groups, which the few products of a
+//! narrow 1x1 do not repay (doc/performance.md has the per-layer times); those stay FP32.
+inline bool bf16TilesPay(int taps, int cin, int cout)
+{
+    return taps == 9 || cin >= 64 || (cin >= 32 && cout >= 128);
+}
+
+//! The BF16 kernel where this build has it, this CPU has AMX-BF16 and the OS lets the process
+//! use the tile state (run null elsewhere); fast_convolution_kernels.cpp.
+Bf16Kernel availableBf16Kernel();
+
 //! The INT16 kernel this build has and this CPU runs (run3 null where there is none: the build
 //! lacks AVX512_ICL, or the CPU VNNI); fast_convolution_kernels.cpp.
 Int16Kernel availableInt16Kernel();

@@ -7,7 +7,9 @@
 // them) are declared by the generated fast_convolution.simd_declarations.hpp, as OpenCV's own
 // dispatched kernels are. A dispatched build is offered only on a CPU that has its instruction
 // set (cv::checkHardwareSupport); the scalar reference always is, last. The INT16 kernel
-// (fast_convolution_int16.simd.hpp) has one build, AVX512_ICL, the first dispatch mode with VNNI.
+// (fast_convolution_int16.simd.hpp) has one build, AVX512_ICL, the first dispatch mode with VNNI;
+// the BF16 one (fast_convolution_bf16.simd.hpp) one build, AVX512_SKX, offered where the CPU has
+// AMX-BF16 and Linux grants the process the tile state (amxUsable: no dispatch mode names AMX).
 
 #include "../precomp.hpp"
 #include "fast_convolution.hpp"
@@ -15,10 +17,18 @@
 // The baseline builds first: each declarations header leaves OpenCV's namespace macros undefined.
 #include "fast_convolution.simd.hpp"
 #include "fast_convolution_int16.simd.hpp"
+#include "fast_convolution_bf16.simd.hpp"
 #include "layers/fast_convolution.simd_declarations.hpp"
 #include "layers/fast_convolution_int16.simd_declarations.hpp"
+#include "layers/fast_convolution_bf16.simd_declarations.hpp"
 
 #include <cctype>
+#if defined(__x86_64__) && defined(__linux__) && (defined(__GNUC__) || defined(__clang__))
+#include <cpuid.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#define MLSD_HAVE_AMX_CHECK 1
+#endif
 
 namespace cv {
 namespace mlsd {
@@ -70,7 +80,45 @@ Int16Kernel findInt16Kernel()
     return cpu_baseline::int16Kernel();  // a kernel where the baseline has VNNI, else null entries
 }
 
+#ifdef MLSD_HAVE_AMX_CHECK
+// The CPU has AMX-TILE and AMX-BF16, the OS saves the tile state (XCR0 bits 17 and 18), and
+// Linux (5.16 on) grants this process the tile data: without that request the first tile
+// instruction faults.
+bool amxUsable()
+{
+    unsigned a = 0, b = 0, c = 0, d = 0;
+    if (!__get_cpuid(1, &a, &b, &c, &d) || !(c & (1u << 27)))  // OSXSAVE: xgetbv is there
+        return false;
+    if (!__get_cpuid_count(7, 0, &a, &b, &c, &d) || !(d & (1u << 24)) || !(d & (1u << 22)))  // AMX-TILE, AMX-BF16
+        return false;
+    unsigned lo = 0, hi = 0;
+    __asm__ volatile("xgetbv" : "=a"(lo), "=d"(hi) : "c"(0));
+    if (((lo >> 17) & 3u) != 3u)
+        return false;
+    const long archRequestPermission = 0x1023, tileData = 18;  // ARCH_REQ_XCOMP_PERM, XFEATURE_XTILEDATA
+    return syscall(SYS_arch_prctl, archRequestPermission, tileData) == 0;
+}
+#endif
+
+Bf16Kernel findBf16Kernel()
+{
+#if defined(MLSD_HAVE_AMX_CHECK) && CV_TRY_AVX512_SKX && !CV_CPU_FORCE_AVX512_SKX
+    if (checkHardwareSupport(CV_CPU_AVX512_SKX) && amxUsable())
+        return opt_AVX512_SKX::bf16Kernel();
+#elif defined(MLSD_HAVE_AMX_CHECK) && CV_AVX512_SKX
+    if (amxUsable())
+        return cpu_baseline::bf16Kernel();
+#endif
+    return Bf16Kernel{"none", 0, 0, nullptr, nullptr};
+}
+
 } // namespace
+
+Bf16Kernel availableBf16Kernel()
+{
+    static const Bf16Kernel k = findBf16Kernel();
+    return k;
+}
 
 Int16Kernel availableInt16Kernel()
 {
@@ -125,6 +173,11 @@ bool int16Available()
     return fast_convolution::availableInt16Kernel().run3 != nullptr;
 }
 
+bool bf16Available()
+{
+    return fast_convolution::availableBf16Kernel().run != nullptr;
+}
+
 FastConvolutionSettings fastConvolutionSettingsFor(const LineSegmentDetector::Params& p)
 {
     FastConvolutionSettings settings;
@@ -135,15 +188,20 @@ FastConvolutionSettings fastConvolutionSettingsFor(const LineSegmentDetector::Pa
     settings.precision = p.precision;
     if (p.precision == LineSegmentDetector::PRECISION_FP32)
         return settings;
-    if (p.precision != LineSegmentDetector::PRECISION_INT16)
-        CV_Error(Error::StsOutOfRange, "mlsd: Params::precision must be PRECISION_FP32 (0) or PRECISION_INT16 (1), got " +
-                                       std::to_string(p.precision));
+    const bool int16 = p.precision == LineSegmentDetector::PRECISION_INT16;
+    if (!int16 && p.precision != LineSegmentDetector::PRECISION_BF16)
+        CV_Error(Error::StsOutOfRange, "mlsd: Params::precision must be PRECISION_FP32 (0), PRECISION_INT16 (1) or PRECISION_BF16 (2), "
+                                       "got " + std::to_string(p.precision));
+    const std::string name = int16 ? "PRECISION_INT16" : "PRECISION_BF16";
     if (!settings.kernel)
-        CV_Error(Error::StsNotImplemented, "mlsd: PRECISION_INT16 runs in the fast convolution layers: it needs fastConvolution on, "
+        CV_Error(Error::StsNotImplemented, "mlsd: " + name + " runs in the fast convolution layers: it needs fastConvolution on, "
                                            "the OpenCV backend and the CPU target");
-    if (!int16Available())
+    if (int16 && !int16Available())
         CV_Error(Error::StsNotImplemented, "mlsd: PRECISION_INT16 needs AVX-512 VNNI (OpenCV's AVX512_ICL dispatch mode), which this "
                                            "build or CPU lacks");
+    if (!int16 && !bf16Available())
+        CV_Error(Error::StsNotImplemented, "mlsd: PRECISION_BF16 needs Intel AMX-BF16 (granted to the process by Linux 5.16 or later) "
+                                           "and an x86-64 build with AVX-512, which this build, CPU or OS lacks");
     return settings;
 }
 

@@ -13,7 +13,9 @@
 //    GEMMs by the 1x1 kernel;
 //  - the stem (stride 2) through the direct kernel on the input's 4 phases (forwardStride2);
 //  - with PRECISION_INT16, the stride-1 3x3 layers on 16-bit integers (forwardInt16,
-//    fast_convolution_int16.simd.hpp).
+//    fast_convolution_int16.simd.hpp);
+//  - with PRECISION_BF16, the stride-1 3x3 and 1x1 layers on AMX tiles (forwardBf16,
+//    fast_convolution_bf16.simd.hpp).
 // The graph side, which nodes become this layer's op type, is graph/speed_rewrites.cpp.
 
 #include "../precomp.hpp"
@@ -91,9 +93,14 @@ public:
         runsInt16 = taps == 9 && stride == 1 && settings.precision == LineSegmentDetector::PRECISION_INT16;
         if (runsInt16)
             packInt16(w);
+        // PRECISION_BF16: the stride-1 layers bf16TilesPay() names run the AMX kernel, direct
+        // (on tiles the products cost less than Winograd's transforms would).
+        runsBf16 = stride == 1 && settings.precision == LineSegmentDetector::PRECISION_BF16 && fast_convolution::bf16TilesPay(taps, cin, cout);
+        if (runsBf16)
+            packBf16(w);
 
         // Winograd F(4x4, 3x3) where it pays (see useWinograd).
-        winograd = !runsInt16 && taps == 9 && stride == 1 && dilation == 1 && cin >= 32 && cout >= 32 && kernel.winogradInput;
+        winograd = !runsInt16 && !runsBf16 && taps == 9 && stride == 1 && dilation == 1 && cin >= 32 && cout >= 32 && kernel.winogradInput;
         if (winograd)
         {
             // U[xi] = (G g G^T) per (o, c), packed per xi as the 1x1 kernel reads weights, with
@@ -145,6 +152,16 @@ public:
         // known; the buffers depend on the kernel (forward refuses to run without one).
         if (!configured)
             return false;
+        if (runsBf16)
+        {
+            // Two bf16 are 4 bytes, as a float: each split half of the groups fits a float buffer.
+            const Geometry g = bf16Geometry(inputs[0][2], inputs[0][3]);
+            const size_t words = size_t(bf16Groups) * (kBf16GroupChannels / 2) * g.planeStride;
+            if (words > size_t(INT_MAX))
+                CV_Error(Error::StsNoMem, "mlsd: MlsdFastConvolution '" + name + "': the input is too large for its buffers");
+            internals.assign(2, dnn::MatShape{1, int(words)});
+            return false;
+        }
         if (taps == 1)
         {
             // The positions past the last whole tile, run through small zero-padded buffers.
@@ -191,6 +208,8 @@ public:
         const Mat& src = inputs[0];
         Mat& dst = outputs[0];
         const Mat* skip = residual ? &inputs[1] : nullptr;
+        if (runsBf16)
+            return forwardBf16(src, skip, dst, internals);
         if (taps == 1)
             return forward1x1(src, skip, dst, internals);
         if (stride == 2)
@@ -376,6 +395,105 @@ public:
             setOutputPlanes(p, H, W, g.paddedWidth);
             const int tiles = int(g.outStride / int16Kernel.tileSize);
             parallel_for_(Range(0, tiles), [&](const Range& r) { int16Kernel.run3(p, r.start, r.end); },
+                          std::min(double(tiles), 8.0 * std::max(1, getNumThreads())));
+        }
+    }
+
+    // PRECISION_BF16: input channels per group, one AMX tile's depth; the values of both the
+    // inputs and the weights split into two bfloat16, and three of the four products summed
+    // (fast_convolution_bf16.simd.hpp says why).
+    static const int kBf16GroupChannels = 32;
+    static const int kBf16Terms = 3;
+
+    // Weights for the BF16 kernel, x = hi + lo, each rounded to nearest even: per block of 16
+    // output channels, group of 32 input channels and tap, a tile of 16 rows (input channel
+    // pairs) x 16 output channels x 2; zero past cout and cin.
+    void packBf16(const float* w)
+    {
+        bf16Kernel = fast_convolution::availableBf16Kernel();
+        if (!bf16Kernel.run)
+            CV_Error(Error::StsNotImplemented, "mlsd: MlsdFastConvolution '" + name +
+                                               "': PRECISION_BF16 needs Intel AMX-BF16, which this build, CPU or OS lacks");
+        const int columns = 16, depth = kBf16GroupChannels, tileValues = columns * depth;
+        const int blocksN = (cout + bf16Kernel.blockChannels - 1) / bf16Kernel.blockChannels * bf16Kernel.blockChannels / columns;
+        bf16Groups = (cin + depth - 1) / depth;
+        packedBf16.assign(size_t(blocksN) * bf16Groups * taps * tileValues, 0);
+        packedBf16Low.assign(packedBf16.size(), 0);
+        bf16Bias.assign(size_t(blocksN) * columns, 0.f);
+        for (int o = 0; o < cout; o++)
+        {
+            bf16Bias[o] = bias[o];
+            for (int c = 0; c < cin; c++)
+                for (int k = 0; k < taps; k++)
+                {
+                    const size_t tile = (size_t(o / columns) * bf16Groups + c / depth) * taps + k;
+                    const int pair = (c % depth) / 2;
+                    const size_t at = tile * tileValues + (size_t(pair) * columns + o % columns) * 2 + c % 2;
+                    const float x = w[(size_t(o) * cin + c) * taps + k];
+                    packedBf16[at] = toBf16(x);
+                    packedBf16Low[at] = toBf16(x - fromBf16(packedBf16[at]));
+                }
+        }
+    }
+
+    static float fromBf16(uint16_t h)
+    {
+        const uint32_t u = uint32_t(h) << 16;
+        float x;
+        std::memcpy(&x, &u, sizeof(x));
+        return x;
+    }
+
+    // Round to nearest even, as the kernel rounds its inputs (the weights are finite).
+    static uint16_t toBf16(float x)
+    {
+        uint32_t u;
+        std::memcpy(&u, &x, sizeof(u));
+        return uint16_t((u + 0x7FFFu + ((u >> 16) & 1u)) >> 16);
+    }
+
+    // PRECISION_BF16: the input split into the padded groups (no scale: bfloat16 has FP32's
+    // range), then one pass of the kernel, which writes the float output planes.
+    void forwardBf16(const Mat& src, const Mat* skip, Mat& dst, std::vector<Mat>& internals)
+    {
+        const int H = src.size[2], W = src.size[3];
+        const Geometry g = bf16Geometry(H, W);
+        const size_t groupStride = g.planeStride * (kBf16GroupChannels / 2);
+        for (int n = 0; n < src.size[0]; n++)
+        {
+            fast_convolution::Bf16ConvertJob j;
+            j.input = src.ptr<float>(n);
+            j.cin = cin;
+            j.height = H;
+            j.width = W;
+            j.pad = taps == 9 ? dilation : 0;
+            j.paddedWidth = g.paddedWidth;
+            j.groupStride = groupStride;
+            j.output = reinterpret_cast<uint32_t*>(internals[0].ptr<float>());
+            j.outputLow = reinterpret_cast<uint32_t*>(internals[1].ptr<float>());
+            parallel_for_(Range(0, bf16Groups * (H + 1)), [&](const Range& r) { bf16Kernel.convert(j, r.start, r.end); });
+
+            fast_convolution::Bf16Problem p;
+            p.input = j.output;
+            p.inputLow = j.outputLow;
+            p.groupStride = groupStride;
+            p.groups = bf16Groups;
+            p.taps = taps;
+            if (taps == 9)
+                setTapOffsets(p.offsets, g.paddedWidth, dilation);
+            else
+                std::fill(p.offsets, p.offsets + 9, 0);
+            p.terms = kBf16Terms;
+            p.weights = packedBf16.data();
+            p.weightsLow = packedBf16Low.data();
+            p.bias = bf16Bias.data();
+            p.cout = cout;
+            p.output = dst.ptr<float>(n);
+            p.activation = activation;
+            p.residual = skip ? skip->ptr<float>(n) : nullptr;
+            setOutputPlanes(p, H, W, g.paddedWidth);
+            const int tiles = int(g.outStride / bf16Kernel.tileSize);
+            parallel_for_(Range(0, tiles), [&](const Range& r) { bf16Kernel.run(p, r.start, r.end); },
                           std::min(double(tiles), 8.0 * std::max(1, getNumThreads())));
         }
     }
@@ -638,10 +756,14 @@ private:
         return g;
     }
 
-    Geometry geometry(int H, int W, int tileSize) const
+    Geometry geometry(int H, int W, int tileSize) const { return paddedGeometry(H, W, dilation, tileSize); }
+
+    // PRECISION_BF16's planes: a 1x1 reads no neighbours, no padding.
+    Geometry bf16Geometry(int H, int W) const { return paddedGeometry(H, W, taps == 9 ? dilation : 0, bf16Kernel.tileSize); }
+
+    static Geometry paddedGeometry(int H, int W, int d, int tileSize)
     {
         Geometry g;
-        const int d = dilation;
         g.paddedWidth = W + 2 * d;
         g.outStride = roundUp(size_t(H) * g.paddedWidth, size_t(tileSize));
         g.planeStride = roundUp(size_t(H + 2 * d) * g.paddedWidth + tileSize + 2 * d, 16);
@@ -660,6 +782,12 @@ private:
     fast_convolution::Int16Kernel int16Kernel = {"none", 0, 0, nullptr, nullptr, nullptr};
     std::vector<int32_t> packed16;
     std::vector<float> wScale, scaleNow;
+    // PRECISION_BF16 (3x3 and 1x1): the kernel, the weight tiles of both halves, the bias padded as they are.
+    bool runsBf16 = false;
+    int bf16Groups = 0;
+    fast_convolution::Bf16Kernel bf16Kernel = {"none", 0, 0, nullptr, nullptr};
+    std::vector<uint16_t> packedBf16, packedBf16Low;
+    std::vector<float> bf16Bias;
 };
 
 } // namespace
