@@ -26,12 +26,15 @@ Ptr<cv::mlsd::LineSegmentDetector> tinyDetector(const Params& p = Params())
     return cv::mlsd::createLineSegmentDetector(findModel("mlsd_320x320_tiny.onnx"), p);
 }
 
-// The precisions this build and CPU run: FP32, and INT16 where there is AVX-512 VNNI.
+// The precisions this build and CPU run: FP32, INT16 where there is AVX-512 VNNI, BF16 where
+// there is AMX-BF16.
 std::vector<int> precisions()
 {
     std::vector<int> p{cv::mlsd::LineSegmentDetector::PRECISION_FP32};
     if (cv::mlsd::detail::int16Available())
         p.push_back(cv::mlsd::LineSegmentDetector::PRECISION_INT16);
+    if (cv::mlsd::detail::bf16Available())
+        p.push_back(cv::mlsd::LineSegmentDetector::PRECISION_BF16);
     return p;
 }
 
