@@ -6,7 +6,10 @@ set(the_description "M-LSD: deep line segment detection through cv::dnn")
 # cmake/mlsd_dispatch.cmake standalone. The INT16 kernel (fast_convolution_int16.simd.hpp) needs
 # VNNI: its one build is AVX512_ICL (inside an OpenCV tree, where OpenCV's CPU_DISPATCH has it).
 # The BF16 kernel (fast_convolution_bf16.simd.hpp) runs on AMX tiles, which no dispatch mode
-# names: its one build is AVX512_SKX, and the dispatcher checks the CPU for AMX itself.
+# names: its one build is AVX512_SKX, and the dispatcher checks the CPU for AMX itself. Its tile
+# instructions are inline assembly: built only where the assembler knows them (MLSD_HAVE_AMX_ASM).
+include(CheckCXXSourceCompiles)
+check_cxx_source_compiles("int main() { __asm__ volatile(\"tilerelease\"); return 0; }" MLSD_HAVE_AMX_ASM)
 set(mlsd_dispatch_modes SSE4_1 AVX2 AVX512_SKX)
 # The pre-processing's area resize (src/area_resize.simd.hpp): the wider the vector, the more
 # source rows at once.
@@ -32,6 +35,9 @@ if(COMMAND ocv_define_module)
   ocv_module_include_directories()
   ocv_create_module()
   ocv_target_link_libraries(${the_module} PRIVATE onnx_proto)
+  if(MLSD_HAVE_AMX_ASM)
+    target_compile_definitions(${the_module} PRIVATE MLSD_HAVE_AMX_ASM=1)
+  endif()
   file(GLOB mlsd_test_srcs "${CMAKE_CURRENT_LIST_DIR}/test/*.cpp")
   file(GLOB mlsd_test_hdrs "${CMAKE_CURRENT_LIST_DIR}/test/*.hpp")
   ocv_add_accuracy_tests(DEPENDS_ON opencv_imgcodecs FILES "Src" ${mlsd_test_srcs} FILES "Include" ${mlsd_test_hdrs})
@@ -58,6 +64,9 @@ mlsd_add_dispatched_file(mlsd layers/fast_convolution_int16
 mlsd_add_dispatched_file(mlsd layers/fast_convolution_bf16
   DISPATCHER src/layers/fast_convolution_kernels.cpp MODES AVX512_SKX)
 mlsd_add_dispatched_file(mlsd area_resize DISPATCHER src/area_resize.cpp MODES ${mlsd_area_resize_modes})
+if(MLSD_HAVE_AMX_ASM)
+  target_compile_definitions(mlsd PRIVATE MLSD_HAVE_AMX_ASM=1)
+endif()
 target_include_directories(mlsd
   PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -51,8 +51,9 @@ struct CV_EXPORTS FastConvolutionSettings
     //! cv::dnn's own layers, nothing routed.
     const fast_convolution::Kernel* kernel = nullptr;
     //! LineSegmentDetector::Precision: PRECISION_INT16 runs the stride-1 3x3 layers on 16-bit
-    //! integers (needs a kernel and int16Available()), PRECISION_BF16 the stride-1 3x3 and 1x1
-    //! layers on AMX tiles (needs a kernel and bf16Available()); the other layers stay FP32.
+    //! integers (needs a kernel and int16Available()), PRECISION_BF16 the stride-1 3x3 layers and
+    //! the 1x1 ones fast_convolution::bf16TilesPay() names on AMX tiles (needs a kernel and
+    //! bf16Available()); the other layers stay FP32.
     int precision = LineSegmentDetector::PRECISION_FP32;
 
     //! The kernel's name as fastConvolutionKernels() lists it, "" for cv::dnn's own layers.

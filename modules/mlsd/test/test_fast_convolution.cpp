@@ -256,8 +256,9 @@ float roundedToBf16(float x)
 
 // PRECISION_BF16 (3x3 and 1x1 layers): the layer against the same arithmetic worked out here in
 // double (inputs and weights split into two bfloat16 each, x = hi + lo, the products hi hi,
-// lo hi and hi lo, exact; sums in any order: FP32 rounding apart), and against cv::dnn's FP32
-// convolution within what the split's 16 significant bits allow.
+// lo hi and hi lo, exact; sums in any order: FP32 rounding apart), against cv::dnn's FP32
+// convolution within what the split's 16 significant bits allow, and not bit for bit the FP32
+// kernel's result (which a layer left FP32 gives).
 TEST_P(Mlsd_FastConvolution, bf16_matches_its_rounding_and_cv_dnn)
 {
     const ConvCase c = GetParam();
@@ -270,12 +271,17 @@ TEST_P(Mlsd_FastConvolution, bf16_matches_its_rounding_and_cv_dnn)
 
     const double maxRef = cv::norm(ref, NORM_INF);
     const double err = cv::norm(ref, got, NORM_INF);
+    // The same layer on the FP32 kernel: bit for bit what a layer left FP32 (a narrow 1x1) gives,
+    // and what a layer on tiles never gives (its split sums round differently somewhere).
+    onnx::ModelProto routed = stock;
+    ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(routed), 1);
+    const Mat fp32 = forward(routed, input, nullptr, settingsFor("auto"));
     if (!cv::mlsd::detail::fast_convolution::bf16TilesPay(c.k * c.k, c.cin, c.cout))
     {
-        // A narrow 1x1: left to the FP32 kernel.
-        EXPECT_LE(err, 2e-5 * std::max(1.0, maxRef)) << c << ": a layer left FP32, against cv::dnn's";
+        EXPECT_EQ(cv::norm(fp32, got, NORM_INF), 0.0) << c << ": a layer left FP32";
         return;
     }
+    EXPECT_GT(cv::norm(fp32, got, NORM_INF), 0.0) << c << ": the layer ran FP32, not on tiles";
     EXPECT_LE(err, 2e-4 * std::max(1.0, maxRef)) << c << ": against cv::dnn's FP32 convolution";
     std::printf("[ bf16 ] %-28s max |bf16 - fp32| %.2e of max |fp32| %.2f\n", convCaseName(testing::TestParamInfo<ConvCase>(c, 0)).c_str(),
                 err, maxRef);

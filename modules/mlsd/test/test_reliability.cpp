@@ -405,16 +405,22 @@ int mismatchesInEightThreads(const std::vector<Mat>& images, const std::vector<s
     return mismatches.load();
 }
 
+// In each precision (the AMX tile state is per thread: BF16 sets it up on every thread it runs).
 TEST(Mlsd_Concurrency, eight_threads_with_own_detectors_match_sequential)
 {
     const std::vector<Mat> images = sharedImages();
-    Ptr<cv::mlsd::LineSegmentDetector> seq = tinyDetector();
-    std::vector<std::vector<Vec4f> > expected(images.size());
-    for (size_t i = 0; i < images.size(); i++) seq->detect(images[i], expected[i]);
-    int failures = 0;
-    const int mismatches = mismatchesInEightThreads(images, expected, [](int) { return tinyDetector(); }, 3, failures);
-    EXPECT_EQ(mismatches, 0);
-    EXPECT_EQ(failures, 0);
+    for (int precision : precisions())
+    {
+        SCOPED_TRACE("precision " + std::to_string(precision));
+        const Params p = withPrecision(precision);
+        Ptr<cv::mlsd::LineSegmentDetector> seq = tinyDetector(p);
+        std::vector<std::vector<Vec4f> > expected(images.size());
+        for (size_t i = 0; i < images.size(); i++) seq->detect(images[i], expected[i]);
+        int failures = 0;
+        const int mismatches = mismatchesInEightThreads(images, expected, [&](int) { return tinyDetector(p); }, 3, failures);
+        EXPECT_EQ(mismatches, 0);
+        EXPECT_EQ(failures, 0);
+    }
 }
 
 TEST(Mlsd_Concurrency, one_detector_shared_by_eight_threads_is_serialised)

@@ -76,12 +76,14 @@ public:
             doc/performance.md ("Reduced precision") has its speed, its line parity and sAP against
             FP32, and why not 8-bit data. */
         PRECISION_INT16 = 1,
-        /** The stride-1 3x3 and the 1x1 convolutions as bfloat16 matrix products on Intel AMX
-            tiles (tdpbf16ps): inputs and weights rounded to bfloat16 (8 significant bits), sums
-            and outputs FP32. The stem and every other layer stay FP32. Lossy and opt-in, offered
-            only where the CPU has AMX-BF16 (Intel Xeon Sapphire Rapids and later): AVX512_BF16's
-            dot products alone measured no faster than FP32 on the CPUs tried (doc/performance.md,
-            "Reduced precision", has its speed, line parity and sAP). */
+        /** The stride-1 3x3 convolutions and the 1x1 ones with wide enough inputs as bfloat16
+            matrix products on Intel AMX tiles (tdpbf16ps): each input and weight split into two
+            bfloat16 (about 16 significant bits together) and three of the four products summed,
+            in FP32; outputs FP32. The stem, the narrow 1x1 convolutions and every other layer stay
+            FP32. Opt-in, and lossy only at FP32's rounding scale; offered only where the CPU has
+            AMX-BF16 (Intel Xeon Sapphire Rapids and later): AVX512_BF16's dot products alone
+            measured no faster than FP32 on the CPUs tried (doc/performance.md, "PRECISION_BF16
+            on AMX tiles", has its speed, line parity and sAP). */
         PRECISION_BF16 = 2
     };
 

@@ -9,10 +9,11 @@
 // x = x_hi + x_lo, and the three products that matter are summed: x_hi w_hi + x_lo w_hi +
 // x_hi w_lo, in FP32 (what is left out, x_lo w_lo, and the splits' own rounding are ~2^-16 of
 // each product). OpenCV's universal intrinsics and dispatch modes know nothing of AMX: the tile
-// instructions are inline assembly (the assembler has them wherever the compiler has AVX-512),
-// in the AVX512_SKX build, which every AMX CPU runs; the caller offers the kernel only where the
-// CPU has AMX-BF16 and the process has been granted the tile state (fast_convolution_kernels.cpp).
-// Elsewhere it compiles to a kernel with null entries.
+// instructions are inline assembly, in the AVX512_SKX build, which every AMX CPU runs, where the
+// build found an assembler that knows them (MLSD_HAVE_AMX_ASM: binutils 2.34 and LLVM 11 on) on
+// x86-64 Linux; the caller offers the kernel only where the CPU has AMX-BF16 and the process has
+// been granted the tile state (fast_convolution_kernels.cpp). Elsewhere it compiles to a kernel
+// with null entries.
 //
 // Data layout: the input is position-major per group of 32 channels, on the zero-padded
 // flattened grid of the other kernels (positions q = y * Wp + x, one constant offset per tap):
@@ -28,6 +29,7 @@
 #include <opencv2/core/cvdef.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #if CV_AVX512_SKX
 #include <immintrin.h>
@@ -39,12 +41,12 @@ namespace detail {
 namespace fast_convolution {
 CV_CPU_OPTIMIZATION_NAMESPACE_BEGIN
 
-//! The BF16 kernel as built for this file's instruction set; null entries without AVX-512 on x86-64.
+//! The BF16 kernel as built for this file's instruction set; null entries elsewhere (see above).
 Bf16Kernel bf16Kernel();
 
 #ifndef CV_CPU_OPTIMIZATION_DECLARATIONS_ONLY
 
-#if CV_AVX512_SKX && defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#if CV_AVX512_SKX && defined(MLSD_HAVE_AMX_ASM) && defined(__x86_64__) && defined(__linux__) && (defined(__GNUC__) || defined(__clang__))
 
 namespace {
 
@@ -78,9 +80,9 @@ inline void loadTileConfig()
 inline void releaseTiles() { __asm__ volatile("tilerelease" ::: "memory"); }
 
 #define MLSD_TILE_LOAD(t, base, stride) \
-    __asm__ volatile("tileloadd (%0,%1,1), %%tmm" #t ::"r"(base), "r"(long(stride)) : "memory")
+    __asm__ volatile("tileloadd (%0,%1,1), %%tmm" #t ::"r"(base), "r"(intptr_t(stride)) : "memory")
 #define MLSD_TILE_STORE(t, base, stride) \
-    __asm__ volatile("tilestored %%tmm" #t ", (%0,%1,1)" ::"r"(base), "r"(long(stride)) : "memory")
+    __asm__ volatile("tilestored %%tmm" #t ", (%0,%1,1)" ::"r"(base), "r"(intptr_t(stride)) : "memory")
 #define MLSD_TILE_ZERO(t) __asm__ volatile("tilezero %%tmm" #t ::: "memory")
 // tmm c += tmm a (rows x 32 bf16) times tmm b (16 pairs x 16 columns); AT&T order b, a, c.
 #define MLSD_TILE_DOT(c, a, b) __asm__ volatile("tdpbf16ps %%tmm" #b ", %%tmm" #a ", %%tmm" #c ::: "memory")
@@ -164,7 +166,7 @@ void run(const Bf16Problem& p, int tileBegin, int tileEnd)
     const int blockPairs = (p.cout + 2 * VEC - 1) / (2 * VEC);
     const size_t weightTile = size_t(VEC) * 2 * VEC;  // bf16 values of one 32 x 16 weight tile
     const size_t blockWeights = size_t(p.groups) * p.taps * weightTile;
-    const long rowBytes = 64;  // of every tile: 16 words, 32 bf16 or 16 floats
+    const intptr_t rowBytes = 64;  // of every tile: 16 words, 32 bf16 or 16 floats
     // Output block pairs outside, tiles inside: each output plane is written in one run of
     // positions per pair, and the pair's weights stay in cache across the run.
     for (int b = 0; b < blockPairs; b++)
@@ -243,10 +245,12 @@ inline __m512i roundToBf16(__m512 f)
 // Jobs [jobBegin, jobEnd) of j: job g * (height + 1) + y converts row y of group g (its 32
 // channels, as bf16 pairs, into its padded row, zeros in the row's padding columns and for the
 // channels past cin), job g * (height + 1) + height zeroes the group's padding rows and slack.
-// With outputLow, what bf16 leaves out of each value (x - x_hi, exact in FP32) goes there alike.
+// What bf16 leaves out of each value (x - x_hi, exact in FP32) goes to outputLow alike; zero where
+// x_hi is not finite (an infinity keeps its sign in x_hi, and x - x_hi would be NaN).
 void convert(const Bf16ConvertJob& j, int jobBegin, int jobEnd)
 {
     const int H = j.height, W = j.width, d = j.pad, Wp = j.paddedWidth;
+    const __m512i exponent = _mm512_set1_epi32(0x7F800000);
     for (int job = jobBegin; job < jobEnd; job++)
     {
         const int g = job / (H + 1), y = job % (H + 1);
@@ -284,7 +288,8 @@ void convert(const Bf16ConvertJob& j, int jobBegin, int jobEnd)
                 {
                     const __m512 f = ch[2 * pr + i] ? _mm512_maskz_loadu_ps(mask, ch[2 * pr + i] + x) : _mm512_setzero_ps();
                     h[i] = roundToBf16(f);
-                    l[i] = roundToBf16(_mm512_sub_ps(f, _mm512_castsi512_ps(h[i])));
+                    const __mmask16 finite = _mm512_cmpneq_epi32_mask(_mm512_and_si512(h[i], exponent), exponent);
+                    l[i] = _mm512_maskz_mov_epi32(finite, roundToBf16(_mm512_sub_ps(f, _mm512_castsi512_ps(h[i]))));
                 }
                 hi[pr] = _mm512_castsi512_ps(_mm512_or_si512(_mm512_srli_epi32(h[0], 16), h[1]));
                 lo[pr] = _mm512_castsi512_ps(_mm512_or_si512(_mm512_srli_epi32(l[0], 16), l[1]));
@@ -310,7 +315,7 @@ Bf16Kernel bf16Kernel()
     return Bf16Kernel{"AMX_BF16", TILE, 2 * VEC, run, convert};
 }
 
-#else  // no AVX-512 on x86-64 in this build
+#else  // no AVX-512 or no AMX assembler on x86-64 Linux in this build
 
 Bf16Kernel bf16Kernel()
 {

@@ -23,7 +23,8 @@
 #include "layers/fast_convolution_bf16.simd_declarations.hpp"
 
 #include <cctype>
-#if defined(__x86_64__) && defined(__linux__) && (defined(__GNUC__) || defined(__clang__))
+#if defined(__x86_64__) && defined(__linux__) && (defined(__GNUC__) || defined(__clang__)) && defined(MLSD_HAVE_AMX_ASM) && \
+    (CV_TRY_AVX512_SKX || CV_AVX512_SKX)
 #include <cpuid.h>
 #include <sys/syscall.h>
 #include <unistd.h>

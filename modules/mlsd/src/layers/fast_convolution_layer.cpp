@@ -431,7 +431,8 @@ public:
                     const size_t at = tile * tileValues + (size_t(pair) * columns + o % columns) * 2 + c % 2;
                     const float x = w[(size_t(o) * cin + c) * taps + k];
                     packedBf16[at] = toBf16(x);
-                    packedBf16Low[at] = toBf16(x - fromBf16(packedBf16[at]));
+                    const float hi = fromBf16(packedBf16[at]);
+                    packedBf16Low[at] = std::isfinite(hi) ? toBf16(x - hi) : 0;  // as the kernel's inputs
                 }
         }
     }
@@ -444,11 +445,13 @@ public:
         return x;
     }
 
-    // Round to nearest even, as the kernel rounds its inputs (the weights are finite).
+    // Round to nearest even, as the kernel rounds its inputs; a NaN stays a (quiet) NaN.
     static uint16_t toBf16(float x)
     {
         uint32_t u;
         std::memcpy(&u, &x, sizeof(u));
+        if ((u & 0x7FFFFFFFu) > 0x7F800000u)
+            return uint16_t((u >> 16) | 0x40u);
         return uint16_t((u + 0x7FFFu + ((u >> 16) & 1u)) >> 16);
     }
 
