@@ -146,6 +146,17 @@ std::vector<float> initializer(const onnx::ModelProto& m, const std::string& nam
     return std::vector<float>();
 }
 
+// What the layer does after the sum @p v for case @p c: the activation, then the residual
+// (@p x, the input at that place; cin == cout there), for the tests' emulations.
+float finished(const ConvCase& c, float v, float x)
+{
+    if (!c.activation.empty())
+        v = std::max(v, 0.f);
+    if (c.activation == "Clip6")
+        v = std::min(v, 6.f);
+    return c.residual ? v + x : v;
+}
+
 // Case @p c on random input (reaching the clip of a Clip6): cv::dnn's own convolution and the
 // routed layer with the reduced @p precision, for the tests of INT16 and BF16.
 struct ReducedRun
@@ -231,14 +242,9 @@ TEST_P(Mlsd_FastConvolution, int16_matches_its_quantisation_and_cv_dnn)
                                 acc += int64_t(wq[ci * 9 + ky * 3 + kx]) * xq[(size_t(ci) * H + yy) * W + xx];
                         }
                 ASSERT_LT(std::abs(acc), int64_t(INT_MAX)) << "the scales let a sum overflow 32 bits";
-                float v = float(acc) * scale + b[o];
-                if (!c.activation.empty())
-                    v = std::max(v, 0.f);
-                if (c.activation == "Clip6")
-                    v = std::min(v, 6.f);
-                if (c.residual)
-                    v += input.ptr<float>()[(size_t(o) * H + y) * W + x];
-                expected.ptr<float>()[(size_t(o) * H + y) * W + x] = v;
+                const float v = float(acc) * scale + b[o];
+                const size_t at = (size_t(o) * H + y) * W + x;
+                expected.ptr<float>()[at] = finished(c, v, c.residual ? input.ptr<float>()[at] : 0.f);
             }
     }
     EXPECT_LE(cv::norm(expected, got, NORM_INF), 1e-5 * std::max(1.0, maxRef)) << c << ": against its own quantisation";
@@ -317,14 +323,9 @@ TEST_P(Mlsd_FastConvolution, bf16_matches_its_rounding_and_cv_dnn)
                         }
                     }
                 largestSum = std::max(largestSum, magnitude);
-                float v = float(acc + b[o]);
-                if (!c.activation.empty())
-                    v = std::max(v, 0.f);
-                if (c.activation == "Clip6")
-                    v = std::min(v, 6.f);
-                if (c.residual)
-                    v += input.ptr<float>()[(size_t(o) * H + y) * W + x];
-                expected.ptr<float>()[(size_t(o) * H + y) * W + x] = v;
+                const float v = float(acc + b[o]);
+                const size_t at = (size_t(o) * H + y) * W + x;
+                expected.ptr<float>()[at] = finished(c, v, c.residual ? input.ptr<float>()[at] : 0.f);
             }
     EXPECT_LE(cv::norm(expected, got, NORM_INF), 1e-6 * std::max(1.0, largestSum)) << c << ": against its own rounding";
 }

@@ -172,18 +172,17 @@ struct Bf16Problem
     //! groups, groupStride words apart: per padded position its 32 channels as 16 words of
     //! 2 x bf16 (the even channel in the low half); channels past cin zero
     const uint32_t* input;
-    const uint32_t* inputLow;  //!< terms >= 2: the same of what bf16 leaves out of each input
+    const uint32_t* inputLow;  //!< the same of what bf16 leaves out of each input
     size_t groupStride;
     int groups;            //!< ceil(cin / 32)
     int taps;              //!< 9 or 1
     int offsets[9];        //!< as Problem::offsets
-    int terms;             //!< 1: x_hi w_hi; 2: + x_lo w_hi; 3: + x_hi w_lo
     //! per block of 16 output channels, group and tap, a tile of 16 rows (pairs of input channels)
     //! x 16 words (one per output channel: its weights of the pair, 2 x bf16): packed
     //! [ceil(cout / blockChannels) * blockChannels / 16][groups][taps][16][16][2], zero past cout and cin
     const uint16_t* weights;
-    const uint16_t* weightsLow;  //!< terms 3: the same of what bf16 leaves out of each weight
-    const float* bias;     //!< [ceil(cout / blockChannels) * blockChannels]
+    const uint16_t* weightsLow;  //!< the same of what bf16 leaves out of each weight
+    const float* bias;     //!< [cout] (read for the channels below cout only)
     int cout;
     float* output;         //!< as Problem::output
     size_t outStride;
@@ -201,7 +200,7 @@ struct Bf16ConvertJob
     int paddedWidth;       //!< width + 2 pad
     size_t groupStride;    //!< words from one group to the next, 16 per padded position and slack
     uint32_t* output;
-    uint32_t* outputLow;   //!< or nullptr: what bf16 leaves out of each input, alike
+    uint32_t* outputLow;   //!< what bf16 leaves out of each input, alike
 };
 
 struct Bf16Kernel

@@ -191,14 +191,10 @@ void run(const Bf16Problem& p, int tileBegin, int tileEnd)
                     MLSD_TILE_LOAD(6, p.weights + w0 + wk, rowBytes);
                     MLSD_TILE_LOAD(7, p.weights + w1 + wk, rowBytes);
                     MLSD_TILE_DOTS();
-                    if (p.terms < 2)
-                        continue;
                     // x_lo w_hi
                     MLSD_TILE_LOAD(4, p.inputLow + x, rowBytes);
                     MLSD_TILE_LOAD(5, p.inputLow + x + VEC * VEC, rowBytes);
                     MLSD_TILE_DOTS();
-                    if (p.terms < 3)
-                        continue;
                     // x_hi w_lo
                     MLSD_TILE_LOAD(4, p.input + x, rowBytes);
                     MLSD_TILE_LOAD(5, p.input + x + VEC * VEC, rowBytes);
@@ -254,22 +250,20 @@ void convert(const Bf16ConvertJob& j, int jobBegin, int jobEnd)
     for (int job = jobBegin; job < jobEnd; job++)
     {
         const int g = job / (H + 1), y = job % (H + 1);
-        uint32_t* parts[2] = {j.output + size_t(g) * j.groupStride, j.outputLow ? j.outputLow + size_t(g) * j.groupStride : nullptr};
+        uint32_t* const parts[2] = {j.output + size_t(g) * j.groupStride, j.outputLow + size_t(g) * j.groupStride};
         if (y == H)
         {
             for (uint32_t* base : parts)
-                if (base)
-                {
-                    std::fill(base, base + (size_t(d) * Wp + d) * VEC, 0u);
-                    std::fill(base + (size_t(H + d) * Wp + d) * VEC, base + j.groupStride, 0u);
-                }
+            {
+                std::fill(base, base + (size_t(d) * Wp + d) * VEC, 0u);
+                std::fill(base + (size_t(H + d) * Wp + d) * VEC, base + j.groupStride, 0u);
+            }
             continue;
         }
         // The padding between this row's data and the next row's: its right and the next's left.
         const size_t rowStart = size_t(y + d) * Wp + d;
         for (uint32_t* base : parts)
-            if (base)
-                std::fill(base + (rowStart + W) * VEC, base + (rowStart + W + 2 * d) * VEC, 0u);
+            std::fill(base + (rowStart + W) * VEC, base + (rowStart + W + 2 * d) * VEC, 0u);
         const float* ch[2 * VEC];
         for (int c = 0; c < 2 * VEC; c++)
         {
@@ -296,13 +290,11 @@ void convert(const Bf16ConvertJob& j, int jobBegin, int jobEnd)
             }
             // hi[pair][position] -> per position its 16 pairs.
             transpose16(hi);
+            transpose16(lo);
             for (int i = 0; i < n; i++)
-                _mm512_storeu_ps(reinterpret_cast<float*>(parts[0] + (rowStart + x + i) * VEC), hi[i]);
-            if (parts[1])
             {
-                transpose16(lo);
-                for (int i = 0; i < n; i++)
-                    _mm512_storeu_ps(reinterpret_cast<float*>(parts[1] + (rowStart + x + i) * VEC), lo[i]);
+                _mm512_storeu_ps(reinterpret_cast<float*>(parts[0] + (rowStart + x + i) * VEC), hi[i]);
+                _mm512_storeu_ps(reinterpret_cast<float*>(parts[1] + (rowStart + x + i) * VEC), lo[i]);
             }
         }
     }

@@ -403,7 +403,6 @@ public:
     // inputs and the weights split into two bfloat16, and three of the four products summed
     // (fast_convolution_bf16.simd.hpp says why).
     static const int kBf16GroupChannels = 32;
-    static const int kBf16Terms = 3;
 
     // Weights for the BF16 kernel, x = hi + lo, each rounded to nearest even: per block of 16
     // output channels, group of 32 input channels and tap, a tile of 16 rows (input channel
@@ -419,10 +418,7 @@ public:
         bf16Groups = (cin + depth - 1) / depth;
         packedBf16.assign(size_t(blocksN) * bf16Groups * taps * tileValues, 0);
         packedBf16Low.assign(packedBf16.size(), 0);
-        bf16Bias.assign(size_t(blocksN) * columns, 0.f);
         for (int o = 0; o < cout; o++)
-        {
-            bf16Bias[o] = bias[o];
             for (int c = 0; c < cin; c++)
                 for (int k = 0; k < taps; k++)
                 {
@@ -434,7 +430,6 @@ public:
                     const float hi = fromBf16(packedBf16[at]);
                     packedBf16Low[at] = std::isfinite(hi) ? toBf16(x - hi) : 0;  // as the kernel's inputs
                 }
-        }
     }
 
     static float fromBf16(uint16_t h)
@@ -486,10 +481,9 @@ public:
                 setTapOffsets(p.offsets, g.paddedWidth, dilation);
             else
                 std::fill(p.offsets, p.offsets + 9, 0);
-            p.terms = kBf16Terms;
             p.weights = packedBf16.data();
             p.weightsLow = packedBf16Low.data();
-            p.bias = bf16Bias.data();
+            p.bias = bias.data();  // the kernel reads it for the channels below cout only
             p.cout = cout;
             p.output = dst.ptr<float>(n);
             p.activation = activation;
@@ -785,12 +779,11 @@ private:
     fast_convolution::Int16Kernel int16Kernel = {"none", 0, 0, nullptr, nullptr, nullptr};
     std::vector<int32_t> packed16;
     std::vector<float> wScale, scaleNow;
-    // PRECISION_BF16 (3x3 and 1x1): the kernel, the weight tiles of both halves, the bias padded as they are.
+    // PRECISION_BF16 (3x3 and 1x1): the kernel, the weight tiles of both halves.
     bool runsBf16 = false;
     int bf16Groups = 0;
     fast_convolution::Bf16Kernel bf16Kernel = {"none", 0, 0, nullptr, nullptr};
     std::vector<uint16_t> packedBf16, packedBf16Low;
-    std::vector<float> bf16Bias;
 };
 
 } // namespace
