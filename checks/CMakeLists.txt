@@ -67,6 +67,9 @@ if(TARGET mlsd_eval)
     mlsd_add_check(Mlsd_Eval.reproduces_official_sap_${key}_${preset} eval eval_check $<TARGET_FILE:mlsd_eval>
                    ${models} ${data} ${args})
   endforeach()
+  # mlsd_eval --repeatability: its line and ranges on 3 images, exact figures under --identity.
+  mlsd_add_check(Mlsd_Eval.repeatability_line_and_identity eval repeatability_check $<TARGET_FILE:mlsd_eval>
+                 ${models} ${data})
   # Params::precision = PRECISION_INT16 and PRECISION_BF16: sAP10 within 0.5 of FP32 on the same
   # set, both printed (skipped where the CPU lacks the precision).
   foreach(precision int16 bf16)

@@ -5,6 +5,7 @@
 //             (--model M.onnx [--preset default|official|eval] [--topk K] [--score S] [--length-map L] [--clip]
 //              | --predictions P.json | --method lsd|fld)
 //             [--predictions-out P.json]
+//   mlsd_eval --repeatability --images DIR ...   (repeatability.hpp: Rep and Loc under random homographies)
 //
 // Progress goes to stderr. Stdout ends with
 //   operating point (sAP10 rule): P <v> R <v> F <v>
@@ -15,6 +16,7 @@
 
 #include <opencv2/mlsd.hpp>
 #include "app_utils.hpp"
+#include "repeatability.hpp"
 #include <opencv2/mlsd/evaluation.hpp>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -42,7 +44,7 @@ using app::jsonString;
 // holds no '|', '{' or '}': the parser splits on them.
 const char* kKeys =
     "{help h          | false   | print this help }"
-    "{gt              |         | ground truth, L-CNN's valid.json: an array of objects with filename, width, height and lines as [[x1,y1,x2,y2],...]; required }"
+    "{gt              |         | ground truth, L-CNN's valid.json: an array of objects with filename, width, height and lines as [[x1,y1,x2,y2],...]; required, but with --repeatability (there: the images it names, in its order) }"
     "{images          |         | folder holding the images named in the ground truth (with --model and --method) }"
     "{model           |         | evaluate an M-LSD model through cv::mlsd::LineSegmentDetector }"
     "{preset          | default | default (the detector's defaults: the official segments, validated, merged, clipped), official (or display: Params::official(), the official pipeline's display settings: top-K 200, score > 0.10, length > 20 map px) or eval (Params::forEvaluation(): top-K 1000, score > 0, no length threshold: the settings that reproduce the paper's sAP) }"
@@ -67,7 +69,8 @@ const char* kKeys =
 
 const char* kAbout =
     "mlsd_eval: structural AP (L-CNN's sAP^5/10/15) and FH-tol of a line detector on a dataset in L-CNN's\n"
-    "valid.json form: one of --model, --predictions, --method. Besides sAP and FH-tol it prints the\n"
+    "valid.json form: one of --model, --predictions, --method (--repeatability: repeatability and\n"
+    "localisation under random homographies instead, no ground truth). Besides sAP and FH-tol it prints the\n"
     "operating point (precision, recall and F of all predictions at the sAP^10 match rule, no score sweep)\n"
     "and the near-duplicate rate (cv::mlsd::countNearDuplicates: 3 degrees, 2 image px, 50% overlap).\n"
     "Flags take --key value or --key=value.";
@@ -133,7 +136,10 @@ struct Entry
 int main(int argc, char** argv)
 {
     app::toolName() = "mlsd_eval";
-    const app::CommandLine cl(argc, argv, kKeys, kAbout);
+    const app::CommandLine cl(argc, argv, std::string(kKeys) + repeatability::kKeys, kAbout);
+    if (cl.has("repeatability"))
+        return repeatability::run(cl);
+    repeatability::refuseOutsideMode(cl);
     const std::string gtPath = cl.text("gt"), imagesDir = cl.text("images"), model = cl.text("model"),
                       predictionsIn = cl.text("predictions"), predictionsOut = cl.text("predictions-out"),
                       method = cl.text("method"), preset = cl.text("preset"), precision = cl.text("precision"),
