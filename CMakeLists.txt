@@ -56,6 +56,15 @@ if(MLSD_BUILD_FUZZERS)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+include(GNUInstallDirs)
+# An installed program finds the installed library beside it (RUNPATH relative to the binary, so
+# that a prefix can be moved), and the OpenCV it was linked with where that is not a system folder.
+function(mlsd_install_program target)
+  set_target_properties(${target} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}"
+                        INSTALL_RPATH_USE_LINK_PATH TRUE)
+  install(TARGETS ${target} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endfunction()
+
 add_subdirectory(modules/mlsd)
 if(MLSD_BUILD_FUZZERS)
   add_subdirectory(modules/mlsd/fuzz)

@@ -10,7 +10,7 @@ function(mlsd_add_app name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
   target_link_libraries(${name} PRIVATE mlsd::mlsd opencv_imgcodecs)
-  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  mlsd_install_program(${name})
 endfunction()
 
 mlsd_add_app(mlsd_detect mlsd_detect/mlsd_detect.cpp mlsd_detect/detect_folder.cpp)

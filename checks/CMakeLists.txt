@@ -30,6 +30,9 @@ if(TARGET mlsd_detect)
   foreach(part squares linemap folder)
     mlsd_add_check(Mlsd_UseCases.${part} samples use_cases_smoke ${part} $<TARGET_FILE:mlsd_detect> ${image_check} ${models} ${data})
   endforeach()
+  # Images with no segment (and noise) through every tool and sample, folder mode with drawing included.
+  mlsd_add_check(Mlsd_UseCases.images_without_segments_through_every_tool samples no_segment_smoke ${CMAKE_BINARY_DIR}
+                 ${image_check} ${models})
   # Folder mode as a Slurm job array (samples/slurm/) on a real one-node Slurm that the check starts
   # and stops (scripts/slurm_local.sh, as root): requeue mid-run, merge, resubmission.
   mlsd_add_check(Mlsd_Slurm.array_job_requeue_and_merge slurm slurm_array_check $<TARGET_FILE:mlsd_detect> ${image_check}

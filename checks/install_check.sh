@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Installs the build into a temporary prefix, then configures, builds and runs a downstream
-# project against it with find_package(mlsd), and checks the pkg-config file.
+# Installs the build into a temporary prefix (outside the build tree), then configures, builds and
+# runs a downstream project against it with find_package(mlsd), the README's own program (its
+# main.cpp and CMakeLists.txt blocks, as written) and the installed tools as a user starts them,
+# and checks the pkg-config file.
 #   install_check.sh BUILD_DIR SOURCE_DIR MODELS_DIR
 set -eu
 build=$1; src=$2; models=${MLSD_MODELS_DIR:-$3}
@@ -39,4 +41,25 @@ pc=$(find "$tmp/prefix" -name mlsd.pc | head -1)
 PKG_CONFIG_PATH=$(dirname "$pc") pkg-config --cflags --libs mlsd | grep -q -- "-lopencv_mlsd" ||
   { echo "FAIL: pkg-config mlsd does not give -lopencv_mlsd"; exit 1; }
 for s in mlsd_detect mlsd_eval compare_lsd; do [ -x "$tmp/prefix/bin/$s" ] || { echo "FAIL: $s not installed"; exit 1; }; done
+# Every installed program starts from the prefix alone (its RUNPATH, not LD_LIBRARY_PATH).
+for s in "$tmp"/prefix/bin/*; do
+  env -u LD_LIBRARY_PATH "$s" --help >/dev/null 2>"$tmp/start.err" ||
+    { echo "FAIL: installed $(basename "$s") does not start: $(head -1 "$tmp/start.err")"; exit 1; }
+done
+# The README's program, block for block (the fenced block after each "downstream" marker).
+readmeBlock() { awk -v m="<!-- downstream $1:" 'index($0, m) == 1 { on = 1; next } on && /^```/ { if (inside) exit; inside = 1; next } inside { print }' "$src/README.md"; }
+mkdir -p "$tmp/readme"
+readmeBlock main.cpp >"$tmp/readme/main.cpp"
+readmeBlock CMakeLists.txt >"$tmp/readme/CMakeLists.txt"
+[ -s "$tmp/readme/main.cpp" ] && [ -s "$tmp/readme/CMakeLists.txt" ] || { echo "FAIL: README has no downstream main.cpp / CMakeLists.txt block"; exit 1; }
+cmake -S "$tmp/readme" -B "$tmp/readme/build" -DCMAKE_PREFIX_PATH="$tmp/prefix" >"$tmp/readme.log" 2>&1 &&
+  cmake --build "$tmp/readme/build" >>"$tmp/readme.log" 2>&1 || { echo "FAIL: the README's program does not build:"; tail -20 "$tmp/readme.log"; exit 1; }
+require_data /usr/share/doc/opencv-doc/examples/data/home.jpg "$models/mlsd_512x512_large.onnx"
+mkdir -p "$tmp/run" && ln -s "$(cd "$models" && pwd)" "$tmp/run/models"
+(cd "$tmp/run" && env -u LD_LIBRARY_PATH "$tmp/readme/build/home_lines") || { echo "FAIL: the README's program exits $?"; exit 1; }
+[ -s "$tmp/run/home_lines.jpg" ] || { echo "FAIL: the README's program wrote no home_lines.jpg"; exit 1; }
+# The README's pkg-config line builds the same program.
+# shellcheck disable=SC2046
+c++ -o "$tmp/readme/pc_home_lines" "$tmp/readme/main.cpp" $(PKG_CONFIG_PATH=$pcdir pkg-config --cflags --libs mlsd) ||
+  { echo "FAIL: the README's program does not build from pkg-config mlsd"; exit 1; }
 echo "PASS: installed, found with find_package(mlsd) and pkg-config, downstream ran"

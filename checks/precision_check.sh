@@ -7,13 +7,16 @@
 set -u
 cli=$1; models=${MLSD_MODELS_DIR:-$2}; data=${MLSD_TEST_DATA_PATH:-$3}; key=$4; precision=${5:-int16}
 . "$(dirname "$0")/lib.sh"; require_data "$models/mlsd_$key.onnx" "$data/wireframe49/valid.json"
+# mlsd_eval's last line (sAP5/10/15), or its failure: its own exit status, not a pipe's.
 run() {
   "$cli" --gt "$data/wireframe49/valid.json" --images "$data/wireframe49/images" \
-         --model "$models/mlsd_$key.onnx" --preset eval --precision "$1" 2>"$tmp/err.txt" | tail -1
+         --model "$models/mlsd_$key.onnx" --preset eval --precision "$1" >"$tmp/out.txt" 2>"$tmp/err.txt" || return
+  tail -1 "$tmp/out.txt"
 }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 if ! reduced=$(run "$precision"); then
-  grep -Eq "AVX-512 VNNI|AMX-BF16" "$tmp/err.txt" && { echo "SKIP: $(tail -1 "$tmp/err.txt")"; exit 77; }
+  # The refusal names the missing feature (AVX-512 VNNI, AMX-BF16); anything else is a failure.
+  grep -Eq "AVX-512 VNNI|AMX-BF16" "$tmp/err.txt" && { echo "SKIP: $precision is not available here: $(tail -1 "$tmp/err.txt")"; exit 77; }
   echo "FAIL: mlsd_eval ($precision): $(tail -1 "$tmp/err.txt")"; exit 1
 fi
 fp32=$(run fp32) || { echo "FAIL: mlsd_eval (fp32): $(tail -1 "$tmp/err.txt")"; exit 1; }

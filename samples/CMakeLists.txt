@@ -4,11 +4,11 @@
 add_executable(lsd_side_by_side lsd_side_by_side.cpp)
 target_include_directories(lsd_side_by_side PRIVATE ${CMAKE_SOURCE_DIR}/apps/common)
 target_link_libraries(lsd_side_by_side PRIVATE mlsd::mlsd opencv_imgcodecs opencv_imgproc)
-install(TARGETS lsd_side_by_side RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+mlsd_install_program(lsd_side_by_side)
 
 if(MLSD_USE_videoio)
   add_executable(mlsd_video mlsd_video.cpp)
   target_include_directories(mlsd_video PRIVATE ${CMAKE_SOURCE_DIR}/apps/common)
   target_link_libraries(mlsd_video PRIVATE mlsd::mlsd opencv_videoio)
-  install(TARGETS mlsd_video RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  mlsd_install_program(mlsd_video)
 endif()

@@ -42,7 +42,9 @@ int main(int argc, char** argv)
             std::vector<cv::Vec4f> lines;
             detectors[k]->detect(k == 0 ? image : gray, lines);
             panels[k] = image.clone();
-            detectors[k]->drawSegments(panels[k], lines);
+            // imgproc's LSD asserts on an empty list in its own drawSegments (M-LSD's takes it).
+            if (!lines.empty())
+                detectors[k]->drawSegments(panels[k], lines);
             std::cout << names[k] << ": " << lines.size() << " segments" << std::endl;
         }
         cv::Mat sheet;

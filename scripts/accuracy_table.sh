@@ -2,7 +2,7 @@
 # Regenerates the tables of doc/accuracy.md with mlsd_eval on the development set (shared
 # wireframe49): for the four models, the official decode (Params::official()) and the default
 # (drop-in) decode at their own thresholds, the official decode at the default's thresholds, each
-# default stage switched off, both decodes at the evaluation preset, the decode options; LSD and
+# default stage switched off (validation, merging, the refinement in the image), both decodes at the evaluation preset, the decode options; LSD and
 # FLD through the same code. Every row: the operating point at the sAP^10 match rule (precision,
 # recall, F), the near-duplicate rate, sAP^5/10/15 and FH-tol. Prints Markdown on stdout.
 #   scripts/accuracy_table.sh [BUILD_DIR] [MODELS_DIR] [DATA_DIR]
@@ -31,6 +31,7 @@ for key in 320x320_tiny 320x320_large 512x512_tiny 512x512_large; do
   row "$key default" "${m[@]}" --preset default
   row "$key default without validation" "${m[@]}" --preset default --validate off
   row "$key default without merging" "${m[@]}" --preset default --merge 0
+  row "$key default without refinement" "${m[@]}" --preset default --refine-image off
   row "$key eval preset, official" "${m[@]}" --preset eval
   row "$key eval preset, validated and merged" "${m[@]}" --preset eval --validate on --fit on --merge 2
   row "$key official --refine" "${m[@]}" --preset official --refine

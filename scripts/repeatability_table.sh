@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Repeatability and localisation of LSD, FLD and the four M-LSD models under random homographies
 # (mlsd_eval --repeatability, SOLD2 and DeepLSD's protocol: apps/mlsd_eval/repeatability.hpp) on
-# the development set (shared wireframe49), two homographies per image, seed 0, one thread.
+# the development set (shared wireframe49), two homographies per image, seed 0, one thread; each
+# model at the defaults, with the refinement in the image switched off (--refine-image off: the
+# decode before it), and for two models the official output.
 # Prints a Markdown table on stdout. Takes minutes (the large models at 512 the most):
 #   scripts/repeatability_table.sh [BUILD_DIR] [MODELS_DIR] [DATA_DIR]
 set -euo pipefail
@@ -27,6 +29,7 @@ row "LSD, segments >= 20 px" --method lsd --min-length 20
 row "FLD (cv::ximgproc defaults)" --method fld
 for key in 320x320_tiny 320x320_large 512x512_tiny 512x512_large; do
   row "M-LSD $key default" --model "$models/mlsd_$key.onnx"
+  row "M-LSD $key default, refinement off" --model "$models/mlsd_$key.onnx" --refine-image off
   case $key in
     320x320_tiny|512x512_large) row "M-LSD $key official" --model "$models/mlsd_$key.onnx" --preset official ;;
   esac

@@ -14,7 +14,7 @@
 //     detect() on the image against a 4000x3000 copy of it per model, and the pre-processing of
 //     that copy in the official order against makeInputBlob per input size (scripts/photo_table.sh).
 //   mlsd_speed --what decode --threads T --runs N [--image IMG]
-//     The decode stages per model, Params::official() against the default (validated, merged).
+//     The decode stages per model: Params::official(), the default without the refinement, the default.
 // Output: whitespace-separated records, one per line (the scripts above read them).
 
 #include "opencv2/mlsd.hpp"
@@ -73,9 +73,11 @@ void photoRecords(const std::string& models, const cv::Mat& img, int runs)
     }
 }
 
-// --what decode: "decode_stages KEY official_ms default_ms official_segments default_segments" per
-// model: the stages as detect() runs them on the network's maps (the default also reads the
-// network's input image).
+// --what decode: "decode_stages KEY official_ms validated_ms default_ms official_segments
+// validated_segments default_segments" per model: the stages as detect() runs them on the
+// network's maps. official: Params::official(); validated: the defaults without the refinement
+// (validation and merging, reading the network's input image); default: the defaults (the
+// refinement too, reading the image itself). The differences are the stages' costs.
 void decodeRecords(const std::string& models, const cv::Mat& img, int runs)
 {
     typedef cv::mlsd::LineSegmentDetector::Params Params;
@@ -89,14 +91,29 @@ void decodeRecords(const std::string& models, const cv::Mat& img, int runs)
         net.setInput(blob);
         const cv::Mat maps = net.forward(info.outputName).clone();
         const Params official = Params::official(), standard;
-        std::vector<cv::mlsd::detail::Segment> a, b;
+        Params validated = standard;
+        validated.refineInImage = false;
+        std::vector<cv::mlsd::detail::Segment> a, b, c;
         const std::pair<double, double> ms = alternatedMs(
-            runs, [&] { cv::mlsd::detail::decodeStages(maps, nullptr, info.inputSize, img.size(), official, a); },
+            runs, [&] { cv::mlsd::detail::decodeStages(maps, nullptr, nullptr, info.inputSize, img.size(), official, a); },
             [&] {
                 const cv::Mat gray = cv::mlsd::detail::validationImage(blob);
-                cv::mlsd::detail::decodeStages(maps, &gray, info.inputSize, img.size(), standard, b);
+                cv::mlsd::detail::decodeStages(maps, &gray, nullptr, info.inputSize, img.size(), validated, b);
             });
-        std::printf("decode_stages %s %.3f %.3f %zu %zu\n", key, ms.first, ms.second, a.size(), b.size());
+        const std::pair<double, double> refined = alternatedMs(
+            runs,
+            [&] {
+                const cv::Mat gray = cv::mlsd::detail::validationImage(blob);
+                cv::mlsd::detail::decodeStages(maps, &gray, nullptr, info.inputSize, img.size(), validated, b);
+            },
+            [&] {
+                const cv::Mat gray = cv::mlsd::detail::validationImage(blob);
+                const cv::Mat image = cv::mlsd::detail::refinementImage(img);
+                cv::mlsd::detail::decodeStages(maps, &gray, &image, info.inputSize, img.size(), standard, c);
+            });
+        // The validated time from the second alternation too: the refinement's cost is their difference.
+        std::printf("decode_stages %s %.3f %.3f %.3f %zu %zu %zu\n", key, ms.first, refined.first, refined.second, a.size(),
+                    b.size(), c.size());
     }
 }
 

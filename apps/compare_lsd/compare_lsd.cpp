@@ -1,11 +1,11 @@
 // compare_lsd: M-LSD models next to classical LSD (and FLD when OpenCV has ximgproc).
 //
 //   compare_lsd --models M1.onnx[,M2.onnx...] --input IMG_OR_DIR --output DIR [--runs N]
-//               [--panel-height H] [--ext png|jpg] [--official]
+//               [--panel-height H] [--ext png|jpg] [--official] [--no-times]
 //
 // For every image (one at a time, so a folder of hundreds is fine) it runs each method N times
 // (each once untimed before the first image), writes DIR/<image>_compare.png (a labelled panel
-// per method: name, segments, median ms) and, at the end, DIR/summary.md (per method: mean
+// per method: name, segments, median ms unless --no-times) and, at the end, DIR/summary.md (per method: mean
 // segments per image, median ms, mean segments longer than 10% of the image diagonal). Progress
 // on stderr.
 
@@ -40,7 +40,8 @@ const char* kKeys =
     "{runs         | 3     | time each method N times per image (after one untimed run), report the median }"
     "{panel-height | 360   | height of each method's panel }"
     "{ext          | png   | format of the comparison images: png or jpg }"
-    "{official     | false | also each model with Params::official() (the official pipeline's output), before its default }";
+    "{official     | false | also each model with Params::official() (the official pipeline's output), before its default }"
+    "{no-times     | false | labels without times (for pictures taken while the machine is not quiet: summary.md still has them) }";
 
 const char* kAbout = "compare_lsd: M-LSD models next to LSD (and FLD) on an image or a folder. Flags take --key value or --key=value.";
 
@@ -54,6 +55,7 @@ struct Method
     Detect detect;
     std::vector<double> ms;      // every timed run, all images
     double segments = 0, longSegments = 0;
+    int refused = 0;             // images it could not take
 };
 
 double median(std::vector<double> v)
@@ -135,7 +137,7 @@ int main(int argc, char** argv)
     const app::CommandLine cl(argc, argv, kKeys, kAbout);
     const std::string models = cl.text("models"), input = cl.text("input"), output = cl.text("output"), ext = cl.text("ext");
     const int runs = int(cl.number("runs"));
-    const bool official = cl.has("official");
+    const bool official = cl.has("official"), times = !cl.has("no-times");
     kPanelHeight = int(cl.number("panel-height"));
     if (models.empty() || input.empty() || output.empty())
         die("--models, --input and --output are required (see --help)", 2);
@@ -197,18 +199,33 @@ int main(int argc, char** argv)
             {
                 std::vector<cv::Vec4f> lines;
                 std::vector<double> ms;
-                for (int r = 0; r < runs; r++)
+                try
                 {
-                    const auto t0 = std::chrono::steady_clock::now();
-                    m.detect(bgr, gray, lines);
-                    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+                    for (int r = 0; r < runs; r++)
+                    {
+                        const auto t0 = std::chrono::steady_clock::now();
+                        m.detect(bgr, gray, lines);
+                        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+                    }
+                }
+                catch (const cv::Exception& e)
+                {
+                    // A classical detector that cannot take an image (FLD on a 1x1 one) is one
+                    // panel's failure, said on it and on stderr, not the end of the comparison.
+                    std::fprintf(stderr, "compare_lsd: %s refused %s: %s\n", m.name.c_str(), images[i].c_str(), e.err.c_str());
+                    m.refused++;
+                    panels.push_back(panel(bgr, {}, m.name + ": refused this image"));
+                    continue;
                 }
                 m.ms.insert(m.ms.end(), ms.begin(), ms.end());
                 m.segments += double(lines.size());
                 for (const cv::Vec4f& l : lines)
                     m.longSegments += std::hypot(l[2] - l[0], l[3] - l[1]) > longLen ? 1 : 0;
                 char label[160];
-                std::snprintf(label, sizeof(label), "%s: %zu segments, %.1f ms", m.name.c_str(), lines.size(), median(ms));
+                if (times)
+                    std::snprintf(label, sizeof(label), "%s: %zu segments, %.1f ms", m.name.c_str(), lines.size(), median(ms));
+                else
+                    std::snprintf(label, sizeof(label), "%s: %zu segments", m.name.c_str(), lines.size());
                 panels.push_back(panel(bgr, lines, label));
             }
             int width = 0;
@@ -236,6 +253,10 @@ int main(int argc, char** argv)
             std::snprintf(row, sizeof(row), "| %s | %.1f | %.1f | %.1f |\n", m.name.c_str(), m.segments / n, median(m.ms), m.longSegments / n);
             md << row;
         }
+        for (const Method& m : methods)
+            if (m.refused)
+                md << "\n" << m.name << " refused " << m.refused << " image" << (m.refused > 1 ? "s" : "")
+                   << " (counted with no segment).\n";
         if (!md)
             die("writing '" + summary + "' failed");
         std::cout << "compare_lsd: wrote " << images.size() << " comparison image(s) and " << summary << std::endl;

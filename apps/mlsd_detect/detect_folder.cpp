@@ -292,7 +292,7 @@ int runFolder(const FolderJob& job)
                  skipped, todo.size(), job.jobs, ignored ? (", " + std::to_string(ignored) + " other files ignored").c_str() : "");
 
     std::atomic<size_t> next(0);
-    std::atomic<size_t> processed(0), unreadable(0);
+    std::atomic<size_t> processed(0), unreadable(0), undetected(0);
     std::atomic<bool> failed(false);
     std::mutex outMutex;  // the JSON-lines file and stderr
     std::string failure;
@@ -306,10 +306,11 @@ int runFolder(const FolderJob& job)
             return;
         lastReport = now;
         const double secs = std::chrono::duration<double>(now - start).count();
-        const size_t n = processed + unreadable;
+        const size_t n = processed + unreadable + undetected;
         const double rate = secs > 0 ? processed / secs : 0;
-        std::fprintf(stderr, "%s: %zu/%zu images, %.2f images/s, ETA %s, %zu unreadable\n", toolName().c_str(), n,
-                     todo.size(), rate, rate > 0 ? formatEta((todo.size() - n) / rate).c_str() : "-", size_t(unreadable));
+        std::fprintf(stderr, "%s: %zu/%zu images, %.2f images/s, ETA %s, %zu unreadable, %zu refused\n", toolName().c_str(),
+                     n, todo.size(), rate, rate > 0 ? formatEta((todo.size() - n) / rate).c_str() : "-", size_t(unreadable),
+                     size_t(undetected));
     };
 
     auto worker = [&]() {
@@ -345,6 +346,10 @@ int runFolder(const FolderJob& job)
                 continue;
             }
             std::string line;
+            std::vector<cv::Vec4f> lines;
+            std::vector<float> scores;
+            std::vector<std::vector<cv::Point>> squares;
+            std::vector<float> squareScores;
             try
             {
                 if (job.controlNetSize)
@@ -352,13 +357,30 @@ int runFolder(const FolderJob& job)
                     params.inputSize = cv::mlsd::controlNetInputSize(image.size());
                     lsd->setParams(params);
                 }
-                std::vector<cv::Vec4f> lines;
-                std::vector<float> scores;
                 lsd->detectWithScores(image, lines, scores);
-                std::vector<std::vector<cv::Point>> squares;
-                std::vector<float> squareScores;
                 if (job.squares)
-                    lsd->detectSquares(image, squares, squareScores);
+                    lsd->detectSquares(image, squares, squareScores, cv::noArray(), cv::noArray(), job.squareParams);
+            }
+            catch (const cv::Exception& e)
+            {
+                // One image the detector refuses stops nothing: it is reported and counted, the
+                // run goes on and ends with a failure status (its outputs were never written).
+                std::lock_guard<std::mutex> lock(outMutex);
+                undetected++;
+                std::fprintf(stderr, "%s: cannot detect in '%s': %s (skipped)\n", toolName().c_str(), path.c_str(),
+                             e.err.c_str());
+                continue;
+            }
+            catch (const std::exception& e)
+            {
+                // Anything else (out of memory) is the machine's, not the image's: the run stops.
+                std::lock_guard<std::mutex> lock(outMutex);
+                failed = true;
+                failure = path + ": " + e.what();
+                return;
+            }
+            try
+            {
                 // A reduced decode: the drawn image stays at the decoded size, the lines, squares,
                 // line map and JSON are the full image's (decoded pixel i covers full pixels
                 // [scale i, scale (i + 1)), the last one fewer where a side is no multiple).
@@ -442,9 +464,10 @@ int runFolder(const FolderJob& job)
     if (failed)
         die(failure);
     report(true);
-    std::fprintf(stderr, "%s: done: %zu processed, %zu skipped as complete, %zu unreadable\n", toolName().c_str(),
-                 size_t(processed), skipped, size_t(unreadable));
-    return 0;
+    std::fprintf(stderr, "%s: done: %zu processed, %zu skipped as complete, %zu unreadable%s\n", toolName().c_str(),
+                 size_t(processed), skipped, size_t(unreadable),
+                 undetected ? (", " + std::to_string(size_t(undetected)) + " refused by the detector").c_str() : "");
+    return undetected ? 1 : 0;
 }
 
 } // namespace app

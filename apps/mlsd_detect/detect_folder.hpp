@@ -23,10 +23,12 @@ struct FolderJob
     bool controlNetSize = false;     //!< each image's input size from cv::mlsd::controlNetInputSize
     bool reducedDecode = false;      //!< JPEGs at least 2x/4x/8x the network input decoded at 1/2, 1/4, 1/8
     cv::mlsd::LineSegmentDetector::Params params;
+    cv::mlsd::SquareParams squareParams;  //!< the squares mode's (official list with --preset official)
 };
 
 //! Runs @p job; returns the process exit code (0 also when some files could not be read: those
-//! are reported on stderr and counted; 1 when an output cannot be written).
+//! are reported on stderr and counted; 1 when an output cannot be written, which stops the run,
+//! or when the detector refused an image, which does not: every other image is processed).
 int runFolder(const FolderJob& job);
 
 } // namespace app

@@ -97,6 +97,12 @@ void parseShard(const std::string& v, int& index, int& count)
     die("bad value '" + v + "' for --shard (expected i/n with 0 <= i < n)", 2);
 }
 
+// The official preset lists the official squares, repeats included; otherwise each one once.
+cv::mlsd::SquareParams squareParams(const std::string& preset)
+{
+    return preset == "official" ? cv::mlsd::SquareParams::official() : cv::mlsd::SquareParams();
+}
+
 } // namespace
 
 int main(int argc, char** argv)
@@ -161,6 +167,7 @@ int main(int argc, char** argv)
         folder.controlNetSize = controlNetSize;
         folder.reducedDecode = reducedDecode;
         folder.params = params;
+        folder.squareParams = squareParams(preset);
         try
         {
             // N detectors in parallel: each one's cv::dnn on one thread unless told otherwise.
@@ -193,7 +200,7 @@ int main(int argc, char** argv)
         std::vector<std::vector<cv::Point>> squares;
         std::vector<float> squareScores;
         if (squaresMode)
-            lsd->detectSquares(image, squares, squareScores);
+            lsd->detectSquares(image, squares, squareScores, cv::noArray(), cv::noArray(), squareParams(preset));
 
         if (!json.empty())
         {

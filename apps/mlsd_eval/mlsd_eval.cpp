@@ -54,6 +54,7 @@ const char* kKeys =
     "{clip            |         | on or off: clip segments to the image (Params::clipToImage; default: the preset's) }"
     "{validate        |         | on or off: validation against the image (Params::validateSegments; default: the preset's) }"
     "{fit             |         | on or off: move segments onto the edges their pixels fit (Params::fitToImage; default: the preset's) }"
+    "{refine-image    |         | on or off: refine segments in the image itself (Params::refineInImage and orientByGradient; default: the preset's; also with --repeatability) }"
     "{validation-angle |        | Params::validationAngle (degrees) }"
     "{nfa             |         | Params::nfaThreshold }"
     "{merge           |         | merging of near duplicates at D network-input px (Params::mergeDistance, 0: off; default: the preset's) }"
@@ -143,7 +144,8 @@ int main(int argc, char** argv)
     const std::string gtPath = cl.text("gt"), imagesDir = cl.text("images"), model = cl.text("model"),
                       predictionsIn = cl.text("predictions"), predictionsOut = cl.text("predictions-out"),
                       method = cl.text("method"), preset = cl.text("preset"), precision = cl.text("precision"),
-                      clip = cl.text("clip"), validate = cl.text("validate"), fit = cl.text("fit");
+                      clip = cl.text("clip"), validate = cl.text("validate"), fit = cl.text("fit"),
+                      refineImage = cl.text("refine-image");
     const bool refine = cl.has("refine"), aspect = cl.has("aspect"), nfaGiven = cl.has("nfa");
     const int size = int(cl.number("size"));
     // -1: the preset's value.
@@ -225,6 +227,7 @@ int main(int argc, char** argv)
                 if (!clip.empty()) p.clipToImage = onOff(clip, "--clip");
                 if (!validate.empty()) p.validateSegments = onOff(validate, "--validate");
                 if (!fit.empty()) p.fitToImage = onOff(fit, "--fit");
+                if (!refineImage.empty()) p.refineInImage = p.orientByGradient = onOff(refineImage, "--refine-image");
                 if (validationAngle >= 0) p.validationAngle = float(validationAngle);
                 if (nfaGiven) p.nfaThreshold = float(nfa);
                 if (merge >= 0) p.mergeDistance = float(merge);

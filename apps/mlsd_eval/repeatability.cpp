@@ -73,7 +73,7 @@ struct Detector
 
 struct Options
 {
-    std::string images, gt, model, method, preset;
+    std::string images, gt, model, method, preset, refineImage;
     int precision = 0, limit = 0, pairs = 1, threads = 1;
     unsigned seed = 0;
     double minLength = 0;
@@ -101,6 +101,9 @@ Options readOptions(const app::CommandLine& cl)
     o.model = cl.text("model");
     o.method = cl.text("method");
     o.preset = cl.text("preset");
+    o.refineImage = cl.text("refine-image");
+    if (!o.refineImage.empty() && o.refineImage != "on" && o.refineImage != "off")
+        die("--refine-image takes on or off, got '" + o.refineImage + "'", 2);
     o.precision = app::precisionNamed(cl.text("precision"));
     o.limit = int(wholeNumber(cl, "limit", 0, 1e9));
     o.pairs = int(wholeNumber(cl, "pairs", 1, 1000));
@@ -129,6 +132,8 @@ Detector makeDetector(const Options& o)
         typedef cv::mlsd::LineSegmentDetector::Params Params;
         Params p = o.preset == "eval" ? Params::forEvaluation() : o.preset == "default" ? Params() : Params::official();
         p.precision = o.precision;
+        if (!o.refineImage.empty())
+            p.refineInImage = p.orientByGradient = o.refineImage == "on";
         cv::Ptr<cv::mlsd::LineSegmentDetector> mlsd = cv::mlsd::createLineSegmentDetector(o.model, p);
         d.detect = [mlsd](const cv::Mat& img) { std::vector<cv::Vec4f> l; mlsd->detect(img, l); return l; };
         d.pixelCentre = 0.5;  // the image spans [0, W] (mlsd.hpp's coordinates)

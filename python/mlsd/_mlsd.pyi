@@ -9,6 +9,7 @@ Size = Tuple[int, int]
 Image = npt.NDArray[Union[np.uint8, np.uint16, np.float32, np.float64]]
 Lines = npt.NDArray[np.float32]
 Values = npt.NDArray[np.float32]
+LsdValues = npt.NDArray[np.float64]  # (N, 1), as cv2's LSD
 Points = npt.NDArray[np.int32]
 
 class error(Exception): ...
@@ -23,7 +24,10 @@ class SquareParams:
     wLength: float
     wArea: float
     wCenter: float
+    distinctSquares: bool
     def __init__(self) -> None: ...
+    @staticmethod
+    def official() -> "SquareParams": ...
 
 class LineSegmentDetector:
     PRECISION_FP32: ClassVar[int]
@@ -41,6 +45,8 @@ class LineSegmentDetector:
         mergeAngle: float
         mergeDistance: float
         mergeOverlap: float
+        refineInImage: bool
+        orientByGradient: bool
         clipToImage: bool
         inputSize: Size
         keepAspectRatio: bool
@@ -57,7 +63,7 @@ class LineSegmentDetector:
         @staticmethod
         def forControlNet() -> "LineSegmentDetector.Params": ...
 
-    def detect(self, image: Image) -> Tuple[Lines, Values, Values, Values]: ...
+    def detect(self, image: Image) -> Tuple[Lines, LsdValues, LsdValues, LsdValues]: ...
     def detectWithScores(self, image: Image) -> Tuple[Lines, Values]: ...
     def detectSquares(self, image: Image, params: SquareParams = ...) -> Tuple[Points, Values, Lines, Points]: ...
     def drawSegments(self, image: Image, lines: npt.ArrayLike) -> npt.NDArray[np.uint8]: ...

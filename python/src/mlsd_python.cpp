@@ -154,6 +154,18 @@ py::array_t<float> valuesResult(const cv::Mat& m)
     return r;
 }
 
+// detect()'s width, prec and nfa (N x 1 CV_64F) as cv2's LSD gives them: (N, 1) float64.
+py::array_t<double> lsdColumnResult(const cv::Mat& m)
+{
+    cv::Mat d;
+    if (!m.empty())
+        m.convertTo(d, CV_64F);
+    py::array_t<double> r({py::ssize_t(d.total()), py::ssize_t(1)});
+    if (!d.empty())
+        std::memcpy(r.mutable_data(), d.ptr<double>(), d.total() * sizeof(double));
+    return r;
+}
+
 py::array_t<float> valuesResult(const std::vector<float>& v)
 {
     py::array_t<float> r(py::ssize_t(v.size()));
@@ -234,7 +246,8 @@ std::string paramsRepr(const Params& p)
     return "LineSegmentDetector.Params(scoreThreshold=" + std::to_string(p.scoreThreshold) +
            ", lengthThreshold=" + std::to_string(p.lengthThreshold) + ", topK=" + std::to_string(p.topK) +
            ", validateSegments=" + (p.validateSegments ? "True" : "False") +
-           ", mergeDistance=" + std::to_string(p.mergeDistance) + ", clipToImage=" + (p.clipToImage ? "True" : "False") +
+           ", mergeDistance=" + std::to_string(p.mergeDistance) + ", refineInImage=" + (p.refineInImage ? "True" : "False") +
+           ", clipToImage=" + (p.clipToImage ? "True" : "False") +
            ", inputSize=(" + std::to_string(p.inputSize.width) + ", " + std::to_string(p.inputSize.height) + "), ...)";
 }
 
@@ -294,6 +307,8 @@ values are refused with mlsd.error when the detector is created or setParams() i
         .def_readwrite("mergeAngle", &Params::mergeAngle, "Near-duplicate direction tolerance, degrees (3).")
         .def_readwrite("mergeDistance", &Params::mergeDistance, "Near-duplicate distance, input px; 0: no merging (2).")
         .def_readwrite("mergeOverlap", &Params::mergeOverlap, "Near-duplicate overlap fraction (0.5).")
+        .def_readwrite("refineInImage", &Params::refineInImage, "Refine segments in the image itself, at its resolution (True).")
+        .def_readwrite("orientByGradient", &Params::orientByGradient, "End points in LSD's order, by the gradient (True).")
         .def_readwrite("clipToImage", &Params::clipToImage, "Clip segments to the image rectangle.")
         .def_readwrite("inputSize", &Params::inputSize, "Network input (width, height); (0, 0): the model's own.")
         .def_readwrite("keepAspectRatio", &Params::keepAspectRatio, "Run at the image's aspect ratio.")
@@ -320,7 +335,10 @@ The squares mode's thresholds and weights (cv::mlsd::SquareParams; defaults: the
         .def_readwrite("wDegree", &SquareParams::wDegree)
         .def_readwrite("wLength", &SquareParams::wLength)
         .def_readwrite("wArea", &SquareParams::wArea)
-        .def_readwrite("wCenter", &SquareParams::wCenter);
+        .def_readwrite("wCenter", &SquareParams::wCenter)
+        .def_readwrite("distinctSquares", &SquareParams::distinctSquares,
+                       "List each quadrilateral once (True); official() keeps the official repeats.")
+        .def_static("official", &SquareParams::official, "The official pred_squares output exactly, repeats included.");
 
     detector
         .def(
@@ -334,14 +352,14 @@ The squares mode's thresholds and weights (cv::mlsd::SquareParams; defaults: the
                     py::gil_scoped_release nogil;
                     self.detect(img, lines, width, prec, nfa);
                 }
-                return py::make_tuple(linesResult(lines), valuesResult(width), valuesResult(prec), valuesResult(nfa));
+                return py::make_tuple(linesResult(lines), lsdColumnResult(width), lsdColumnResult(prec), lsdColumnResult(nfa));
             },
             py::arg("image"), R"doc(
 detect(image) -> lines, width, prec, nfa
 
 Line segments of a BGR uint8 image (H x W x 3; also gray H x W, BGRA, or uint16 / float 0..1).
-lines: (N, 1, 4) float32 (x1, y1, x2, y2) in image pixels, best first; width, prec, nfa: (N,)
-float32 with LSD's meaning.)doc")
+lines: (N, 1, 4) float32 (x1, y1, x2, y2) in image pixels, best first; width, prec, nfa: (N, 1)
+float64 with LSD's meaning, as cv2's LSD returns them. No segment gives N = 0, not an error.)doc")
         .def(
             "detectWithScores",
             [](Detector& self, py::handle image) {

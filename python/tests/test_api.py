@@ -57,14 +57,18 @@ def test_detect_shapes_and_dtypes(tiny, building):
     n = len(lines)
     assert n > 20 and lines.shape == (n, 1, 4) and lines.dtype == np.float32
     for v in (width, prec, nfa):
-        assert v.shape == (n,) and v.dtype == np.float32
+        assert v.shape == (n, 1) and v.dtype == np.float64
     assert np.allclose(prec, 0.25) and (nfa > 0).all() and (width >= 1).all()
     lines2, scores = tiny.detectWithScores(building)
     assert np.array_equal(lines, lines2)
     assert scores.shape == (n,) and scores.dtype == np.float32 and (np.diff(scores) <= 0).all()
-    # The same layout as cv2's own LSD.
-    lsd_lines = cv2.createLineSegmentDetector().detect(cv2.cvtColor(building, cv2.COLOR_BGR2GRAY))[0]
+    # The same layout as cv2's own LSD, outputs read as code written for it reads them.
+    lsd = cv2.createLineSegmentDetector(cv2.LSD_REFINE_ADV)  # the refinement that also gives nfa
+    lsd_lines, lsd_width, lsd_prec, lsd_nfa = lsd.detect(cv2.cvtColor(building, cv2.COLOR_BGR2GRAY))
     assert lsd_lines.shape[1:] == lines.shape[1:] and lsd_lines.dtype == lines.dtype
+    for ours, theirs in ((width, lsd_width), (prec, lsd_prec), (nfa, lsd_nfa)):
+        assert ours.shape[1:] == theirs.shape[1:] and ours.dtype == theirs.dtype
+    assert float(prec[0][0]) == 0.25 and 1 <= float(width[0][0]) < 40
 
 
 def test_gray_and_bgra_give_the_bgr_lines(tiny, building):
@@ -77,9 +81,26 @@ def test_gray_and_bgra_give_the_bgr_lines(tiny, building):
 
 def test_no_segments_is_an_empty_array(tiny):
     lines, width, prec, nfa = tiny.detect(np.full((240, 320, 3), 128, np.uint8))
-    assert lines.shape == (0, 1, 4) and width.shape == (0,)
+    assert lines.shape == (0, 1, 4) and width.shape == (0, 1) and prec.shape == (0, 1) and nfa.shape == (0, 1)
     lines, scores = tiny.detectWithScores(np.zeros((64, 64), np.uint8))
     assert lines.shape == (0, 1, 4) and scores.shape == (0,)
+
+
+@pytest.mark.parametrize("image", [np.full((480, 640, 3), 128, np.uint8), np.zeros((480, 640), np.uint8),
+                                   np.full((1, 1, 3), 200, np.uint8)], ids=["flat", "black", "1x1"])
+def test_no_segments_goes_through_every_function(tiny, image):
+    lines, width, prec, nfa = tiny.detect(image)
+    assert lines.shape == (0, 1, 4)
+    drawn = tiny.drawSegments(image.copy(), lines)
+    assert drawn.shape[:2] == image.shape[:2] and drawn.ndim == 3
+    count, compared = tiny.compareSegments((64, 48), lines, lines)
+    assert count == 0 and compared.shape == (48, 64, 3)
+    count, _ = tiny.compareSegments((64, 48), lines, np.array([[[2, 3, 40, 30]]], np.float32))
+    assert count > 0
+    squares, square_scores, square_lines, corners = tiny.detectSquares(image)
+    assert len(squares) == 0 and len(square_scores) == 0
+    tiny.drawSegments(image.copy(), square_lines)
+    assert mlsd.drawLineMap((image.shape[1], image.shape[0]), lines).max() == 0
 
 
 def test_squares_shapes(building):

@@ -23,7 +23,8 @@ void checkDetectorParams(const LineSegmentDetector::Params& p)
 LineSegmentDetector::Params::Params()
     : scoreThreshold(0.10f), lengthThreshold(20.f), topK(200), refineEndpoints(false),
       validateSegments(true), validationAngle(22.5f), nfaThreshold(0.f), fitToImage(true),
-      mergeAngle(3.f), mergeDistance(2.f), mergeOverlap(0.5f), clipToImage(true), inputSize(), keepAspectRatio(false),
+      mergeAngle(3.f), mergeDistance(2.f), mergeOverlap(0.5f), refineInImage(true), orientByGradient(true), clipToImage(true),
+      inputSize(), keepAspectRatio(false),
       backend(dnn::DNN_BACKEND_OPENCV), target(dnn::DNN_TARGET_CPU), fastConvolution(true), fastConvolutionKernel("auto"),
       precision(PRECISION_FP32)
 {
@@ -37,6 +38,8 @@ LineSegmentDetector::Params LineSegmentDetector::Params::official()
     p.validateSegments = false;
     p.fitToImage = false;
     p.mergeDistance = 0.f;
+    p.refineInImage = false;
+    p.orientByGradient = false;
     p.clipToImage = false;
     return p;
 }
@@ -102,6 +105,8 @@ void LineSegmentDetector::Params::read(const FileNode& fn)
     readField(fn, "mergeAngle", mergeAngle);
     readField(fn, "mergeDistance", mergeDistance);
     readField(fn, "mergeOverlap", mergeOverlap);
+    readField(fn, "refineInImage", refineInImage);
+    readField(fn, "orientByGradient", orientByGradient);
     readField(fn, "clipToImage", clipToImage);
     readField(fn, "inputSize", inputSize);
     readField(fn, "keepAspectRatio", keepAspectRatio);
@@ -125,6 +130,8 @@ void LineSegmentDetector::Params::write(FileStorage& fs) const
     fs << "mergeAngle" << mergeAngle;
     fs << "mergeDistance" << mergeDistance;
     fs << "mergeOverlap" << mergeOverlap;
+    fs << "refineInImage" << int(refineInImage);
+    fs << "orientByGradient" << int(orientByGradient);
     fs << "clipToImage" << int(clipToImage);
     fs << "inputSize" << std::vector<int>{inputSize.width, inputSize.height};
     fs << "keepAspectRatio" << int(keepAspectRatio);
@@ -156,7 +163,7 @@ public:
         CV_TRACE_FUNCTION();
         const bool measure = width.needed() || prec.needed() || nfa.needed();
         std::vector<detail::Segment> segments;
-        const float precValue = run(image, measure, segments);
+        const double precValue = run(image, measure, segments);
         detail::writeSegments(segments, lines, noArray(), width, prec, nfa, precValue);
     }
 
@@ -165,7 +172,7 @@ public:
         CV_TRACE_FUNCTION();
         std::vector<detail::Segment> segments;
         run(image, false, segments);
-        detail::writeSegments(segments, lines, scores, noArray(), noArray(), noArray(), 0.f);
+        detail::writeSegments(segments, lines, scores, noArray(), noArray(), noArray(), 0.0);
     }
 
     void detectSquares(InputArray image, OutputArrayOfArrays squares, OutputArray scores, OutputArray lines,
@@ -180,12 +187,12 @@ public:
 
     void drawSegments(InputOutputArray image, InputArray lines) CV_OVERRIDE
     {
-        imgprocDetector->drawSegments(image, lines);
+        imgprocDetector->drawSegments(image, segmentsOrNone(lines));
     }
 
     int compareSegments(const Size& size, InputArray lines1, InputArray lines2, InputOutputArray image) CV_OVERRIDE
     {
-        return imgprocDetector->compareSegments(size, lines1, lines2, image);
+        return imgprocDetector->compareSegments(size, segmentsOrNone(lines1), segmentsOrNone(lines2), image);
     }
 
     Params getParams() const CV_OVERRIDE
@@ -230,6 +237,15 @@ public:
     }
 
 private:
+    // No segment at all, in whatever form (a default Mat, an empty vector of any type), as the
+    // empty set of segments imgproc's functions take; anything else as it is.
+    static Mat segmentsOrNone(InputArray lines)
+    {
+        if (lines.empty())
+            return Mat(0, 1, CV_32FC4);
+        return lines.getMat();
+    }
+
     void applyParams(const Params& p)
     {
         // Throws for a kernel or precision this CPU lacks, before anything changes.
@@ -260,16 +276,20 @@ private:
 
     // The decode stages on the network's maps; the image is read (its support measured) when
     // validation is on or @p measure asks for width, prec and nfa. Returns the prec value.
-    float run(InputArray image, bool measure, std::vector<detail::Segment>& segments)
+    double run(InputArray image, bool measure, std::vector<detail::Segment>& segments)
     {
         std::lock_guard<std::mutex> lock(mutex);
         Size inputSize;
         Mat maps = forward(image, inputSize);
-        Mat gray;
+        Mat gray, image8u;
         if (measure || detail::decodeReadsImage(params))
+        {
             gray = detail::validationImage(blob);
-        detail::decodeStages(maps, gray.empty() ? nullptr : &gray, inputSize, image.size(), params, segments);
-        return float(detail::alignmentProbability(params.validationAngle));
+            image8u = detail::refinementImage(image);
+        }
+        detail::decodeStages(maps, gray.empty() ? nullptr : &gray, image8u.empty() ? nullptr : &image8u, inputSize,
+                             image.size(), params, segments);
+        return detail::alignmentProbability(params.validationAngle);
     }
 
     mutable std::mutex mutex;

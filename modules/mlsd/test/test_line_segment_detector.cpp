@@ -38,18 +38,41 @@ TEST(Mlsd_Detector, works_behind_cv_LineSegmentDetector)
     std::vector<Vec4f> again;
     lsd->detect(gray, again, width, prec, nfa);
     expectSameLines(lines, again, "second call");
-    ASSERT_EQ(width.total(), lines.size());
-    ASSERT_EQ(prec.total(), lines.size());
-    ASSERT_EQ(nfa.total(), lines.size());
-    // LSD's meaning: a measured width (px), the chance probability of an aligned pixel, and
-    // -log10(NFA) above the validation threshold for every segment kept.
-    for (int i = 0; i < nfa.cols; i++)
+    // LSD's types (N x 1 CV_64F, as imgproc's LSD writes them), read as code written for LSD reads
+    // them: a measured width (px), the chance probability of an aligned pixel, and -log10(NFA)
+    // above the validation threshold for every segment kept.
+    Mat lsdLines, lsdWidth, lsdPrec, lsdNfa;
+    cv::createLineSegmentDetector()->detect(gray, lsdLines, lsdWidth, lsdPrec, lsdNfa);
+    ASSERT_GT(lsdLines.rows, 0);
+    for (const Mat* m : {&width, &prec, &nfa})
     {
-        EXPECT_GE(width.at<float>(i), 1.f);
-        EXPECT_LE(width.at<float>(i), 7.f * img.cols / 320.f);
-        EXPECT_EQ(prec.at<float>(i), 0.25f);
-        EXPECT_GT(nfa.at<float>(i), 0.f);
+        EXPECT_EQ(m->type(), lsdWidth.type());
+        EXPECT_EQ(m->rows, int(lines.size()));
+        EXPECT_EQ(m->cols, 1);
     }
+    for (int i = 0; i < nfa.rows; i++)
+    {
+        EXPECT_GE(width.at<double>(i), 1.0);
+        EXPECT_LE(width.at<double>(i), 7.0 * img.cols / 320.0);
+        EXPECT_EQ(prec.at<double>(i), 0.25);
+        EXPECT_GT(nfa.at<double>(i), 0.0);
+    }
+    // std::vector<double> as LSD takes it, and noArray() for what is not wanted.
+    std::vector<double> widthVector, nfaVector;
+    lsd->detect(gray, again, widthVector, noArray(), nfaVector);
+    ASSERT_EQ(widthVector.size(), lines.size());
+    ASSERT_EQ(nfaVector.size(), lines.size());
+    for (size_t i = 0; i < lines.size(); i++)
+    {
+        EXPECT_EQ(widthVector[i], width.at<double>(int(i)));
+        EXPECT_EQ(nfaVector[i], nfa.at<double>(int(i)));
+    }
+    // A Mat of lines has LSD's shape too: one row per segment.
+    Mat linesMat;
+    lsd->detect(gray, linesMat);
+    EXPECT_EQ(linesMat.type(), lsdLines.type());
+    EXPECT_EQ(linesMat.rows, int(lines.size()));
+    EXPECT_EQ(linesMat.cols, lsdLines.cols);
     // Best score first.
     std::vector<float> scores;
     cv::mlsd::createLineSegmentDetector(tinyModel())->detectWithScores(gray, again, scores);
@@ -420,6 +443,149 @@ TEST(Mlsd_Detector, save_then_read_round_trips_params)
     a->detect(img, la);
     b->detect(img, lb);
     EXPECT_EQ(la.size(), lb.size());
+}
+
+// No segment is an ordinary result (a flat, black or 1x1 image; classical LSD almost never
+// returns nothing, M-LSD with validation often does): every public function takes it, in every
+// output form, and what LSD-written code does next (draw, compare) works.
+TEST(Mlsd_Detector, an_image_without_segments_goes_through_every_function)
+{
+    Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(tinyModel());
+    Ptr<cv::LineSegmentDetector> imgprocLsd = cv::createLineSegmentDetector();
+    const std::vector<std::pair<std::string, Mat>> images = {
+        {"flat gray", Mat(480, 640, CV_8UC3, Scalar::all(128))},
+        {"black", Mat(480, 640, CV_8UC3, Scalar::all(0))},
+        {"1x1", Mat(1, 1, CV_8UC3, Scalar(10, 200, 30))},
+        {"gray 1x1", Mat(1, 1, CV_8UC1, Scalar(77))},
+    };
+    const Vec4f one(2.f, 3.f, 40.f, 30.f);
+    for (const auto& named : images)
+    {
+        const std::string& what = named.first;
+        const Mat& img = named.second;
+        Mat lines, width, prec, nfa, scores;
+        ASSERT_NO_THROW(lsd->detect(img, lines, width, prec, nfa)) << what;
+        ASSERT_TRUE(lines.empty()) << what << ": " << lines.total() << " segments";
+        // Empty, and still of LSD's types: what receives them can tell what they are.
+        EXPECT_EQ(lines.type(), CV_32FC4) << what;
+        for (const Mat* m : {&width, &prec, &nfa})
+        {
+            EXPECT_TRUE(m->empty()) << what;
+            EXPECT_EQ(m->type(), CV_64F) << what;
+        }
+        std::vector<Vec4f> vf;
+        std::vector<Vec4i> vi;
+        std::vector<double> vw;
+        std::vector<float> vs;
+        ASSERT_NO_THROW(lsd->detect(img, vf, vw)) << what;
+        ASSERT_NO_THROW(lsd->detect(img, vi)) << what;
+        ASSERT_NO_THROW(lsd->detectWithScores(img, scores, vs)) << what;
+        EXPECT_TRUE(vf.empty() && vi.empty() && vw.empty() && vs.empty()) << what;
+        // Drawing and comparing an empty result, as imgproc's LSD does with an empty one of its own.
+        for (InputArray empty : {_InputArray(lines), _InputArray(vf), _InputArray(vi), _InputArray(Mat()), _InputArray(noArray())})
+        {
+            Mat canvas = img.clone(), expected = img.clone();
+            ASSERT_NO_THROW(lsd->drawSegments(canvas, empty)) << what;
+            imgprocLsd->drawSegments(expected, std::vector<Vec4f>{one});
+            EXPECT_EQ(canvas.channels(), 3) << what << ": drawSegments gives BGR, as imgproc's";
+            Mat drawn;
+            ASSERT_NO_THROW(drawn = Mat(Size(64, 48), CV_8UC3, Scalar::all(0)));
+            EXPECT_EQ(lsd->compareSegments(drawn.size(), empty, empty, drawn), 0) << what;
+            const int againstOne = lsd->compareSegments(drawn.size(), empty, std::vector<Vec4f>{one}, drawn);
+            Mat ref(Size(64, 48), CV_8UC3, Scalar::all(0));
+            EXPECT_EQ(againstOne, imgprocLsd->compareSegments(ref.size(), Mat(0, 1, CV_32FC4), std::vector<Vec4f>{one}, ref)) << what;
+            EXPECT_GT(againstOne, 0) << what;
+        }
+        // The squares mode, the line map, and the decode functions on this image's maps.
+        std::vector<std::vector<Point>> squares;
+        Mat squareScores, squareLines, corners;
+        ASSERT_NO_THROW(lsd->detectSquares(img, squares, squareScores, squareLines, corners)) << what;
+        EXPECT_TRUE(squares.empty()) << what;
+        Mat canvas = img.clone();
+        ASSERT_NO_THROW(lsd->drawSegments(canvas, squareLines)) << what;
+        Mat map;
+        ASSERT_NO_THROW(cv::mlsd::drawLineMap(img.size(), lines, map)) << what;
+        EXPECT_EQ(countNonZero(map), 0) << what;
+    }
+}
+
+// The refinement (Params::refineInImage): on a blurred bright rectangle whose sides fall between
+// pixels, each segment lies on its edge to a small fraction of a pixel at the image's own
+// resolution (the network's grid is 1.25 image px here), in LSD's order (brighter side on the
+// left, image coordinates), and moves with the image: shifted by whole pixels, the same segments
+// shifted by those pixels. official() keeps the network's positions.
+TEST(Mlsd_Detector, refined_segments_sit_on_the_edge_in_lsd_order_and_move_with_the_image)
+{
+    const Rect2d box(150.3, 100.6, 349.4, 279.1);  // sides at x 150.3 and 499.7, y 100.6 and 379.7
+    // Anti-aliased: each pixel covers the box by the fraction of its area inside, then blurred.
+    auto drawn = [&](Point2d shift) {
+        Mat img(480, 640, CV_32F);
+        for (int y = 0; y < img.rows; y++)
+            for (int x = 0; x < img.cols; x++)
+            {
+                const double cx = std::max(0.0, std::min(x + 1.0, box.x + box.width + shift.x) - std::max(x + 0.0, box.x + shift.x));
+                const double cy = std::max(0.0, std::min(y + 1.0, box.y + box.height + shift.y) - std::max(y + 0.0, box.y + shift.y));
+                img.at<float>(y, x) = float(40 + 170 * cx * cy);
+            }
+        GaussianBlur(img, img, Size(), 1.0);
+        Mat u8;
+        img.convertTo(u8, CV_8U);
+        return u8;
+    };
+    Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(findModel("mlsd_512x512_large.onnx"));
+    Ptr<cv::mlsd::LineSegmentDetector> official = cv::mlsd::createLineSegmentDetector(
+        findModel("mlsd_512x512_large.onnx"), cv::mlsd::LineSegmentDetector::Params::official());
+    const Mat img = drawn(Point2d(0, 0));
+    std::vector<Vec4f> lines, raw;
+    lsd->detect(img, lines);
+    official->detect(img, raw);
+    ASSERT_EQ(lines.size(), 4u) << "one segment per side expected";
+    // Each side: its edge coordinate, whether it is vertical, and LSD's direction along it.
+    struct Side { double at; bool vertical; int direction; };
+    const Side sides[4] = {{box.x, true, +1}, {box.x + box.width, true, -1}, {box.y, false, -1}, {box.y + box.height, false, +1}};
+    double worst = 0, worstRaw = 0;
+    for (const Side& side : sides)
+    {
+        auto offEdge = [&](const Vec4f& l) {
+            return side.vertical ? std::max(std::abs(l[0] - side.at), std::abs(l[2] - side.at))
+                                 : std::max(std::abs(l[1] - side.at), std::abs(l[3] - side.at));
+        };
+        auto nearest = [&](const std::vector<Vec4f>& set) {
+            const Vec4f* best = nullptr;
+            for (const Vec4f& l : set)
+                if ((side.vertical ? std::abs(l[2] - l[0]) < 5 : std::abs(l[3] - l[1]) < 5) && (!best || offEdge(l) < offEdge(*best)))
+                    best = &l;
+            return best;
+        };
+        const Vec4f* l = nearest(lines);
+        ASSERT_TRUE(l != nullptr) << "no segment along the side at " << side.at;
+        worst = std::max(worst, offEdge(*l));
+        if (const Vec4f* r = nearest(raw))
+            worstRaw = std::max(worstRaw, offEdge(*r));
+        // LSD's orientation: left side downwards, right side upwards, top leftwards, bottom rightwards.
+        const double along = side.vertical ? (*l)[3] - (*l)[1] : (*l)[2] - (*l)[0];
+        EXPECT_EQ(along > 0 ? +1 : -1, side.direction) << "side at " << side.at << ": " << Mat(*l).t();
+    }
+    std::printf("[ refine ] farthest end point from its edge: refined %.3f px, official %.3f px\n", worst, worstRaw);
+    EXPECT_LE(worst, 0.15);
+    EXPECT_GT(worstRaw, worst);
+    // Moved by whole pixels (content and edges alike): the same segments, moved by as much.
+    const Point2d shift(7, -5);
+    std::vector<Vec4f> moved;
+    lsd->detect(drawn(shift), moved);
+    ASSERT_EQ(moved.size(), lines.size());
+    for (const Vec4f& l : lines)
+    {
+        double best = DBL_MAX;
+        for (const Vec4f& m : moved)
+        {
+            // Across the edge exactly; along it the network's end points still decide.
+            const bool vertical = std::abs(l[2] - l[0]) < 5;
+            best = std::min(best, vertical ? std::abs(m[0] - l[0] - shift.x) + std::abs(m[2] - l[2] - shift.x)
+                                           : std::abs(m[1] - l[1] - shift.y) + std::abs(m[3] - l[3] - shift.y));
+        }
+        EXPECT_LE(best, 0.1) << Mat(l).t();
+    }
 }
 
 }} // namespace

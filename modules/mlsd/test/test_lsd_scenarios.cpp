@@ -174,6 +174,28 @@ TEST_P(Mlsd_LsdScenarios, white_noise_gives_at_most_40_segments)
     std::printf("[ scenario ] %s white noise: at most %zu segments in %d images\n", GetParam().c_str(), most, kEpochs);
 }
 
+// Uniform noise has no line: at the defaults not one segment, gray or colour, at 640x480 and at
+// 1920x1080, over 20 seeds. (test_lsd.cpp's white noise above is a bound on LSD's; the default
+// decode's validation and refinement do better.)
+TEST_P(Mlsd_LsdScenarios, uniform_noise_gives_no_segment)
+{
+    int total = 0;
+    for (const Size size : {Size(640, 480), Size(1920, 1080)})
+        for (const int type : {CV_8UC1, CV_8UC3})
+            for (int seed = 0; seed < 20; seed++)
+            {
+                Mat noise(size, type);
+                RNG rng(uint64(seed) + 1);
+                rng.fill(noise, RNG::UNIFORM, Scalar::all(0), Scalar::all(256));
+                std::vector<Vec4f> lines;
+                detector->detect(noise, lines);
+                total += int(lines.size());
+                EXPECT_TRUE(lines.empty()) << size << " " << (type == CV_8UC1 ? "gray" : "colour") << " seed " << seed << ":"
+                                           << describe(lines);
+            }
+    std::printf("[ scenario ] %s uniform noise: %d segments in 80 images\n", GetParam().c_str(), total);
+}
+
 TEST_P(Mlsd_LsdScenarios, constant_colour_gives_no_segment)
 {
     for (int i = 0; i < kEpochs; i++)

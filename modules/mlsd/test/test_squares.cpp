@@ -32,7 +32,8 @@ TEST(Mlsd_Squares, best_square_matches_official_pred_squares_on_shared_images)
 {
     FileStorage fs(findDataFile("reference/mlsd_official_squares.json"), FileStorage::READ);
     ASSERT_TRUE(fs.isOpened());
-    cv::mlsd::SquareParams sp;
+    // The official list, repeats and all, rank by rank.
+    const cv::mlsd::SquareParams sp = cv::mlsd::SquareParams::official();
     FileNode pn = fs["params"];
     // The reference was made with the official defaults, which are ours.
     EXPECT_FLOAT_EQ(sp.scoreThreshold, float(pn["score"]));
@@ -58,7 +59,7 @@ TEST(Mlsd_Squares, best_square_matches_official_pred_squares_on_shared_images)
             std::vector<std::vector<Point>> squares;
             std::vector<float> scores;
             std::vector<Vec4f> lines;
-            lsd->detectSquares(img, squares, scores, lines);
+            lsd->detectSquares(img, squares, scores, lines, noArray(), sp);
             ASSERT_EQ(squares.size(), scores.size());
             const int refCount = int(ref["num_squares"]);
             pairs++;
@@ -87,6 +88,35 @@ TEST(Mlsd_Squares, best_square_matches_official_pred_squares_on_shared_images)
     std::printf("[ squares ] best square within %.0f px of the official one: %d of %d image x model pairs (%.0f%%)\n",
                 kCornerTolerance, matched, pairs, 100 * rate);
     EXPECT_GE(rate, 0.9);
+}
+
+// The default lists each quadrilateral once: the official list with its later repeats left out, in
+// its order, scores included.
+TEST(Mlsd_Squares, default_lists_each_official_square_once_in_official_order)
+{
+    Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(findModel("mlsd_512x512_large.onnx"));
+    Mat img = imread(findDataFile("images/board.jpg"), IMREAD_COLOR);
+    ASSERT_FALSE(img.empty());
+    std::vector<std::vector<Point>> all, distinct;
+    std::vector<float> allScores, distinctScores;
+    lsd->detectSquares(img, all, allScores, noArray(), noArray(), cv::mlsd::SquareParams::official());
+    lsd->detectSquares(img, distinct, distinctScores);
+    std::vector<std::vector<Point>> expected;
+    std::vector<float> expectedScores;
+    for (size_t i = 0; i < all.size(); i++)
+        if (std::find(expected.begin(), expected.end(), all[i]) == expected.end())
+        {
+            expected.push_back(all[i]);
+            expectedScores.push_back(allScores[i]);
+        }
+    std::printf("[ squares ] board.jpg 512 large: official %zu entries, %zu distinct; default %zu\n", all.size(),
+                expected.size(), distinct.size());
+    ASSERT_GT(all.size(), expected.size()) << "the official list has no repeat on board.jpg any more";
+    EXPECT_EQ(distinct, expected);
+    EXPECT_EQ(distinctScores, expectedScores);
+    ASSERT_GE(distinct.size(), 3u);
+    EXPECT_NE(distinct[0], distinct[1]);
+    EXPECT_NE(distinct[1], distinct[2]);
 }
 
 // Output maps (1 x 16 x 64 x 64, map px) holding the given segments, one centre each.

@@ -27,10 +27,13 @@ TP-LSD (Huang et al., ECCV 2020)). This module runs the four released M-LSD mode
 cv::LineSegmentDetector (LSD (Grompone von Gioi et al., TPAMI 2010)) would, so that it can replace it
 behind a `cv::Ptr<cv::LineSegmentDetector>`.
 
-Coordinate convention: segments are in pixels of the image passed to detect(), computed exactly as
-the official pipeline does: a network-input coordinate `u` (0..S) maps to `u * W / S` (and `v * H / S`),
-so the image spans [0, W] x [0, H]. cv::LineSegmentDetector uses the same extent (lsd.cpp adds
-0.5 px to its pixel-centre coordinates), so both detectors' segments can be compared directly.
+Coordinate convention: segments are in pixels of the image passed to detect(), computed as the
+official pipeline does: a network-input coordinate `u` (0..S) maps to `u * W / S` (and `v * H / S`),
+so the image spans [0, W] x [0, H] and pixel (i, j) covers [i, i + 1) x [j, j + 1), its centre at
+(i + 0.5, j + 0.5); the refinement (Params::refineInImage) reads the image in the same frame, so an
+edge between pixel columns 149 and 150 is at x = 150. cv::LineSegmentDetector puts pixel (0, 0)'s
+centre at the origin instead (lsd.cpp's +0.5 moves its 2x2 gradient onto the pixel grid), so the same
+edge is at 149.5 there: subtract 0.5 from these coordinates to compare them with LSD's.
 
 References (doc/mlsd.bib holds them as BibTeX; in OpenCV's own documentation build, where bibtex is
 available, they would be `@cite` keys):
@@ -98,7 +101,9 @@ public:
     2. **merging** (#mergeDistance > 0): a segment that lies along a better-scoring one already kept
        (direction within #mergeAngle, both ends within #mergeDistance of its line, overlapping it by
        #mergeOverlap of the shorter's length) is dropped, so that one line gives one segment;
-    3. **clipping** (#clipToImage) to the image rectangle.
+    3. **refinement** (#refineInImage) in the image itself, at its own resolution: position across
+       the edge, width and NFA from the image's pixels, end points in LSD's order (#orientByGradient);
+    4. **clipping** (#clipToImage) to the image rectangle.
 
     official() switches them all off: the official M-LSD pipeline's output, exactly (the parity
     tests run it). forEvaluation() and forControlNet() start from it. doc/accuracy.md has what each
@@ -179,6 +184,31 @@ public:
         CV_PROP_RW float mergeOverlap;
         //! @}
 
+        //! @name Refinement: where each segment is, in the image itself
+        //! @{
+
+        /** Refine each kept segment in the image as given, at its own resolution (default true):
+            moved onto the edge its pixels support (at every pixel along it, the strongest gradient
+            across it aligned with its normal, sub-pixel, within 1.5 network-input px (4 image px
+            at least); a robust least-squares line through the points of its dominant polarity, so
+            that a thin bar, whose two sides have opposite polarities, always gives the same
+            side), its extent along the line kept; then its width and -log10(NFA) measured at its
+            own pixels in the image (LSD's test on the best band of five rows along it) and, with
+            #validateSegments, the segment dropped where that is not > #nfaThreshold. The network
+            decides what is a line, the image where it is: the segments no longer sit up to a grid
+            cell off their edge nor move with the network's S x S grid when the image moves. A
+            segment with no edge to move onto stays where it is (and is tested there). It reads a
+            band of pixels along each segment, never the whole image; segments that become near
+            duplicates are merged again (#mergeDistance, in image px). */
+        CV_PROP_RW bool refineInImage;
+
+        /** With #refineInImage: order each segment's end points as LSD does, so that walking from
+            the first to the second the brighter side is on the left in image coordinates (x
+            right, y down), for line descriptors that depend on it (default true); the side is the
+            segment's dominant polarity. Off: the order of the official pipeline's displacements. */
+        CV_PROP_RW bool orientByGradient;
+        //! @}
+
         //! @name Clipping
         //! @{
 
@@ -245,7 +275,7 @@ public:
             > 0.10, length > 20 output-map px (40 input px), top-K 200; no validation, no merging,
             no clipping. Its segments are the official ones to a small fraction of a pixel.
             @return the defaults with those thresholds, #validateSegments and #fitToImage false,
-            #mergeDistance 0 and #clipToImage false. */
+            #mergeDistance 0, #refineInImage, #orientByGradient and #clipToImage false. */
         static Params official();
 
         /** @brief The evaluation preset: official() with top-K 1000, score > 0, no length threshold.
@@ -279,16 +309,23 @@ public:
            values outside saturate) of 1, 3 or 4 channels are converted to 8 bits first, as the
            network was trained on 8-bit images; NaN or infinite values are refused.
     @param lines output segments `(x1, y1, x2, y2)` in image pixels, best score first:
-           `std::vector<Vec4f>`, `std::vector<Vec4i>` (rounded) or a `1xN CV_32FC4` Mat.
-    @param width `1xN CV_32F`, the width of each segment's supporting rectangle in image pixels
-           (Params::validateSegments), measured from the image: the band of pixels along it whose
-           gradient is aligned with it (both sides of a thin line, one or two rows for a step edge).
-           0 where no band is supported (possible only with validation off).
-    @param prec `1xN CV_32F`, as LSD's: the probability that a pixel is aligned by chance,
+           `std::vector<Vec4f>`, `std::vector<Vec4i>` (rounded) or an `Nx1 CV_32FC4` Mat (LSD's
+           shape). Empty (no segment) is an ordinary result: drawSegments() and compareSegments()
+           take it.
+    @param width `Nx1 CV_64F` (or `std::vector<double>`; a `std::vector<float>` gets them
+           converted), as LSD's type: the width in image pixels of the band that supports each
+           segment, measured from the image: with Params::refineInImage, the band across the edge
+           where the gradient stays above half its peak (median along the segment); otherwise the
+           best band of pixels along it whose gradient is aligned with it at the network's
+           resolution. 0 where no band is supported (possible only with validation off).
+    @param prec `Nx1 CV_64F`, as LSD's: the probability that a pixel is aligned by chance,
            Params::validationAngle / 90 (0.25 at the default 22.5 degrees, as the sign of the
-           gradient is not used; LSD's oriented test has 0.125).
-    @param nfa `1xN CV_32F`, as LSD's: -log10(NFA) of the segment's supporting rectangle (larger is
-           better; > Params::nfaThreshold for every segment kept when validation is on).
+           gradient is not used; LSD's oriented test has 0.125 at its own default).
+    @param nfa `Nx1 CV_64F`, as LSD's: -log10(NFA) of the segment's supporting rectangle (larger is
+           better; > Params::nfaThreshold for every segment kept when validation is on). What
+           differs from LSD in meaning: the rectangle is the one along the network's segment that
+           the image supports best (not a region grown from the pixels), and the alignment ignores
+           the gradient's sign (hence prec).
     Width, prec and nfa are computed only when asked for or when validation is on.
     */
     CV_WRAP virtual void detect(InputArray image, OutputArray lines,
@@ -298,7 +335,7 @@ public:
     /** @brief Detects line segments and returns each one's confidence.
     @param image as in detect().
     @param lines as in detect().
-    @param scores `1xN CV_32F` (or `std::vector<float>`), the centre score of each segment
+    @param scores `Nx1 CV_32F` (or `std::vector<float>`), the centre score of each segment
            (the network's confidence, in (0, 1)).
     */
     CV_WRAP virtual void detectWithScores(InputArray image, OutputArray lines, OutputArray scores) = 0;
@@ -386,10 +423,11 @@ LineSegmentDetector::Params::official() it is the official pipeline's decode.
 @param inputSize the network's input size S (width, height); map pixels are S / w input pixels.
 @param imageSize size of the image the segments are reported for.
 @param params the decode fields (backend, target and the other engine fields are ignored).
-@param lines `1xN CV_32FC4`, `std::vector<Vec4f>` or `std::vector<Vec4i>`, best score first.
-@param scores `1xN CV_32F` centre scores, or noArray().
+@param lines `Nx1 CV_32FC4`, `std::vector<Vec4f>` or `std::vector<Vec4i>`, best score first.
+@param scores `Nx1 CV_32F` centre scores, or noArray().
 @param image the image the maps were computed from, as passed to detect() (of @p imageSize):
-       validation needs it; without it (noArray()) validation is skipped whatever @p params says.
+       validation and the refinement need it; without it (noArray()) both are skipped whatever
+       @p params says.
 */
 CV_EXPORTS_W void decodeSegments(InputArray maps, Size inputSize, Size imageSize,
                                  const cv::mlsd::LineSegmentDetector::Params& params,
@@ -400,7 +438,7 @@ CV_EXPORTS_W void decodeSegments(InputArray maps, Size inputSize, Size imageSize
 White (255) lines on black, 8-bit single channel, drawn as that annotator does: end points
 truncated toward zero to integers, cv::line with 8-connectivity and no anti-aliasing.
 @param size the map's size (the image's, for lines from detect()).
-@param lines segments `(x1, y1, x2, y2)` in pixels of @p size: `std::vector<Vec4f>`, a `1xN CV_32FC4`
+@param lines segments `(x1, y1, x2, y2)` in pixels of @p size: `std::vector<Vec4f>`, an `Nx1` or `1xN CV_32FC4`
        Mat (as detect() returns) or `std::vector<Vec4i>`.
 @param map output `CV_8UC1` image of @p size.
 @param thickness line thickness in pixels (the annotator's 1).

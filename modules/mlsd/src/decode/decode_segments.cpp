@@ -70,8 +70,8 @@ void checkDecodeParams(const LineSegmentDetector::Params& p)
     checkRange(p.nfaThreshold, -maxFloat, maxFloat, "nfaThreshold");
 }
 
-void decodeStages(const Mat& maps, const Mat* gray, Size inputSize, Size imageSize, const LineSegmentDetector::Params& p,
-                  std::vector<Segment>& result)
+void decodeStages(const Mat& maps, const Mat* gray, const Mat* image, Size inputSize, Size imageSize,
+                  const LineSegmentDetector::Params& p, std::vector<Segment>& result)
 {
     std::vector<Segment> segments = officialSegments(maps, inputSize, p);
     if (gray)
@@ -80,19 +80,17 @@ void decodeStages(const Mat& maps, const Mat* gray, Size inputSize, Size imageSi
         validateSegments(*gray, segments, p);
     }
     if (p.mergeDistance > 0.f)
-        mergeNearDuplicates(segments, p);
+        mergeNearDuplicates(segments, p, p.mergeDistance);
 
     // Input pixels -> image pixels, per axis, as the official pipeline scales.
     const double sx = double(imageSize.width) / inputSize.width, sy = double(imageSize.height) / inputSize.height;
+    auto finite = [](const Vec4f& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) && std::isfinite(v[3]); };
     result.clear();
     for (Segment s : segments)
     {
-        const Vec4f& m = s.line;
+        const Vec4f m = s.line;
         s.line = Vec4f(float(m[0] * sx), float(m[1] * sy), float(m[2] * sx), float(m[3] * sy));
-        auto finite = [](const Vec4f& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) && std::isfinite(v[3]); };
         if (!finite(s.line))
-            continue;
-        if (p.clipToImage && (!clipSegment(s.line, imageSize.width, imageSize.height) || !finite(s.line)))
             continue;
         // The width was measured across the segment in input pixels; across it in the image the
         // pixel is as long as the scales along the segment's normal make it.
@@ -103,6 +101,23 @@ void decodeStages(const Mat& maps, const Mat* gray, Size inputSize, Size imageSi
             s.width = float(s.width * std::sqrt(nx * nx + ny * ny));
         }
         result.push_back(s);
+    }
+    if (image && p.refineInImage)
+    {
+        CV_Assert(image->size() == imageSize);
+        refineSegments(*image, Vec2d(sx, sy), result, p);
+        // Two segments moved onto one edge become near duplicates: merged again, at the same
+        // distance in image px.
+        if (p.mergeDistance > 0.f)
+            mergeNearDuplicates(result, p, float(p.mergeDistance * std::sqrt(sx * sy)));
+    }
+    if (p.clipToImage)
+    {
+        std::vector<Segment> clipped;
+        for (Segment& s : result)
+            if (clipSegment(s.line, imageSize.width, imageSize.height) && finite(s.line))
+                clipped.push_back(s);
+        result.swap(clipped);
     }
 }
 
@@ -117,7 +132,7 @@ void decodeSegments(InputArray _maps, Size inputSize, Size imageSize, const Line
     if (inputSize.width <= 0 || inputSize.height <= 0 || imageSize.width <= 0 || imageSize.height <= 0)
         CV_Error(Error::StsBadArg, "mlsd: decodeSegments needs positive input and image sizes");
 
-    Mat gray;
+    Mat gray, image8u;
     if (!image.empty() && detail::decodeReadsImage(params))
     {
         if (image.size() != imageSize)
@@ -126,42 +141,67 @@ void decodeSegments(InputArray _maps, Size inputSize, Size imageSize, const Line
         Mat blob;
         detail::makeInputBlob(image, inputSize, 3, blob);
         gray = detail::validationImage(blob);
+        image8u = detail::refinementImage(image);
     }
     std::vector<detail::Segment> segments;
-    detail::decodeStages(maps, gray.empty() ? nullptr : &gray, inputSize, imageSize, params, segments);
-    detail::writeSegments(segments, _lines, _scores, noArray(), noArray(), noArray(), 0.f);
+    detail::decodeStages(maps, gray.empty() ? nullptr : &gray, image8u.empty() ? nullptr : &image8u, inputSize, imageSize,
+                         params, segments);
+    detail::writeSegments(segments, _lines, _scores, noArray(), noArray(), noArray(), 0.0);
 }
 
 namespace detail {
 
-void writeSegments(const std::vector<Segment>& segments, OutputArray _lines, OutputArray _scores, OutputArray _width,
-                   OutputArray _prec, OutputArray _nfa, float prec)
+// An empty m keeps its type: Mat::copyTo of an empty Mat would leave a Mat without one (CV_8U),
+// which imgproc's drawSegments and compareSegments refuse. A destination of a fixed type of the
+// same channels (std::vector<float> for a CV_64F column, as before LSD's types) gets m converted.
+void writeOutput(const Mat& m, OutputArray out)
 {
+    const bool convert = out.fixedType() && out.type() != m.type() && CV_MAT_CN(out.type()) == m.channels();
+    const int type = convert ? out.type() : m.type();
+    if (m.empty())
+        out.create(m.rows, m.cols, type);
+    else if (convert)
+        m.convertTo(out, CV_MAT_DEPTH(type));
+    else
+        m.copyTo(out);
+}
+
+void writeSegments(const std::vector<Segment>& segments, OutputArray _lines, OutputArray _scores, OutputArray _width,
+                   OutputArray _prec, OutputArray _nfa, double prec)
+{
+    // One row per segment, as cv::LineSegmentDetector writes its outputs (Mat(std::vector).copyTo).
     const int n = int(segments.size());
     if (_lines.needed())
     {
-        Mat m(1, n, CV_32FC4);
+        Mat m(n, 1, CV_32FC4);
         for (int i = 0; i < n; i++)
             m.at<Vec4f>(i) = segments[i].line;
         // std::vector<Vec4i> (as cv::LineSegmentDetector accepts) gets rounded coordinates.
         if (_lines.fixedType() && _lines.type() == CV_32SC4)
             m.convertTo(_lines, CV_32S);
         else
-            m.copyTo(_lines);
+            writeOutput(m, _lines);
     }
+    if (_scores.needed())
+    {
+        Mat m(n, 1, CV_32F);
+        for (int i = 0; i < n; i++)
+            m.at<float>(i) = segments[i].score;
+        writeOutput(m, _scores);
+    }
+    // width, prec and nfa in LSD's type, CV_64F, so that code written for LSD reads them as it is.
     auto column = [&](OutputArray out, float Segment::*field) {
         if (!out.needed())
             return;
-        Mat m(1, n, CV_32F);
+        Mat m(n, 1, CV_64F);
         for (int i = 0; i < n; i++)
-            m.at<float>(i) = segments[i].*field;
-        m.copyTo(out);
+            m.at<double>(i) = segments[i].*field;
+        writeOutput(m, out);
     };
-    column(_scores, &Segment::score);
     column(_width, &Segment::width);
     column(_nfa, &Segment::logNfa);
     if (_prec.needed())
-        Mat(1, n, CV_32F, Scalar(prec)).copyTo(_prec);
+        writeOutput(Mat(n, 1, CV_64F, Scalar(prec)), _prec);
 }
 
 } // namespace detail

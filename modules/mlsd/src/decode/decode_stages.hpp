@@ -58,6 +58,9 @@ std::vector<Segment> officialSegments(const Mat& maps, Size inputSize, const Lin
 //! (1 x C x H x W, RGB(+ones) planes in 0..255): CV_32F H x W.
 CV_EXPORTS Mat validationImage(const Mat& blob);
 
+//! validation.cpp: log10 of P[Binomial(n, p) >= k] (0 where k <= n p: never meaningful).
+double log10BinomialTail(int n, int k, double p);
+
 //! validation.cpp: the probability that a pixel's gradient is aligned with a segment's normal by
 //! chance, for an angle tolerance of @p angleDegrees (either side of the normal, either sign).
 CV_EXPORTS double alignmentProbability(float angleDegrees);
@@ -70,8 +73,21 @@ CV_EXPORTS double alignmentProbability(float angleDegrees);
 //! already use; without it, measures (and fits) only.
 CV_EXPORTS void validateSegments(const Mat& gray, std::vector<Segment>& segments, const LineSegmentDetector::Params& params);
 
-//! Whether the decode stages that @p p enables read the image (validation or the fit).
-inline bool decodeReadsImage(const LineSegmentDetector::Params& p) { return p.validateSegments || p.fitToImage; }
+//! Whether the decode stages that @p p enables read the image (validation, the fit or the refinement).
+inline bool decodeReadsImage(const LineSegmentDetector::Params& p) { return p.validateSegments || p.fitToImage || p.refineInImage; }
+
+//! refinement.cpp: the image as refinement reads it: @p image (1, 3 or 4 channels) in 8 bits,
+//! itself where it is 8-bit, else converted as the network's input is (16U: /257, floats: x255).
+CV_EXPORTS Mat refinementImage(InputArray image);
+
+//! refinement.cpp: moves each segment (image px, best first) onto the edge its pixels support in
+//! @p image (refinementImage(), the image's own resolution), its extent kept, measures
+//! Segment::width (image px) and Segment::logNfa there, and orders its end points as LSD does
+//! where Params::orientByGradient is set. With
+//! Params::validateSegments, drops those with logNfa <= Params::nfaThreshold. @p scale: image px
+//! per network-input px, per axis (how far the network's grid can be off).
+CV_EXPORTS void refineSegments(const Mat& image, Vec2d scale, std::vector<Segment>& segments,
+                               const LineSegmentDetector::Params& p);
 
 //! merging.cpp: whether @p weaker lies along @p better: directions within @p angleDegrees, both
 //! end points of @p weaker within @p distance of the line through @p better, and their projections
@@ -79,21 +95,27 @@ inline bool decodeReadsImage(const LineSegmentDetector::Params& p) { return p.va
 CV_EXPORTS bool isNearDuplicate(const Vec4f& weaker, const Vec4f& better, float angleDegrees, float distance, float overlap);
 
 //! merging.cpp: drops every segment that is a near duplicate (isNearDuplicate with the Params'
-//! merge fields) of a better one kept before it; @p segments is best first and stays so.
-void mergeNearDuplicates(std::vector<Segment>& segments, const LineSegmentDetector::Params& p);
+//! merge angle and overlap, and @p distance in the segments' pixels) of a better one kept before
+//! it; @p segments is best first and stays so.
+void mergeNearDuplicates(std::vector<Segment>& segments, const LineSegmentDetector::Params& p, float distance);
 
 //! decode_segments.cpp: the decode stages that @p p enables, in order, on @p maps; validation
 //! runs when @p gray (validationImage()) is given and Params::validateSegments is set, and measures
-//! only (no segment dropped) when @p gray is given and it is not. Results in image pixels of
-//! @p imageSize, best first; width in image pixels.
-CV_EXPORTS void decodeStages(const Mat& maps, const Mat* gray, Size inputSize, Size imageSize,
+//! only (no segment dropped) when @p gray is given and it is not; the refinement
+//! (Params::refineInImage) runs when @p image (refinementImage(), of @p imageSize) is given.
+//! Results in image pixels of @p imageSize, best first; width in image pixels.
+CV_EXPORTS void decodeStages(const Mat& maps, const Mat* gray, const Mat* image, Size inputSize, Size imageSize,
                              const LineSegmentDetector::Params& p, std::vector<Segment>& result);
 
+//! decode_segments.cpp: @p m into @p out, keeping its type where it is empty (no segment or
+//! square is an ordinary result, and what receives it must still know its type).
+void writeOutput(const Mat& m, OutputArray out);
+
 //! decode_segments.cpp: @p segments into the outputs of detect() (each one only when needed):
-//! lines `1xN CV_32FC4` (or rounded, for a CV_32SC4 destination), scores, width and nfa
-//! (Segment::logNfa) `1xN CV_32F`, prec `1xN CV_32F` filled with @p precValue.
+//! lines `Nx1 CV_32FC4` (or rounded, for a CV_32SC4 destination), scores `Nx1 CV_32F`, width and
+//! nfa (Segment::logNfa) `Nx1 CV_64F`, prec `Nx1 CV_64F` filled with @p precValue (LSD's types).
 void writeSegments(const std::vector<Segment>& segments, OutputArray lines, OutputArray scores, OutputArray width,
-                   OutputArray prec, OutputArray nfa, float precValue);
+                   OutputArray prec, OutputArray nfa, double precValue);
 
 }}} // namespace cv::mlsd::detail
 

@@ -35,7 +35,7 @@ bool isNearDuplicate(const Vec4f& weaker, const Vec4f& better, float angleDegree
     return common > 0 && common >= overlap * std::min(lb, lw);
 }
 
-void mergeNearDuplicates(std::vector<Segment>& segments, const LineSegmentDetector::Params& p)
+void mergeNearDuplicates(std::vector<Segment>& segments, const LineSegmentDetector::Params& p, float distance)
 {
     std::vector<Segment> kept;
     kept.reserve(segments.size());
@@ -43,7 +43,7 @@ void mergeNearDuplicates(std::vector<Segment>& segments, const LineSegmentDetect
     {
         bool duplicate = false;
         for (const Segment& k : kept)
-            if (isNearDuplicate(s.line, k.line, p.mergeAngle, p.mergeDistance, p.mergeOverlap))
+            if (isNearDuplicate(s.line, k.line, p.mergeAngle, distance, p.mergeOverlap))
             {
                 duplicate = true;
                 break;

@@ -8,18 +8,27 @@
 
 #include "../precomp.hpp"
 
+#include <array>
 #include <cfloat>
 #include <climits>
 #include <limits>
 #include <map>
+#include <set>
 
 namespace cv {
 namespace mlsd {
 
 SquareParams::SquareParams()
     : scoreThreshold(0.06f), topK(200), outsideRatio(0.28f), insideRatio(0.45f), wOverlap(0.f), wDegree(1.95f),
-      wLength(0.f), wArea(1.86f), wCenter(0.14f)
+      wLength(0.f), wArea(1.86f), wCenter(0.14f), distinctSquares(true)
 {
+}
+
+SquareParams SquareParams::official()
+{
+    SquareParams p;
+    p.distinctSquares = false;
+    return p;
 }
 
 void SquareParams::read(const FileNode& fn)
@@ -36,13 +45,19 @@ void SquareParams::read(const FileNode& fn)
     get("wLength", wLength);
     get("wArea", wArea);
     get("wCenter", wCenter);
+    if (!fn["distinctSquares"].empty())
+    {
+        int v = 0;
+        fn["distinctSquares"] >> v;
+        distinctSquares = v != 0;
+    }
 }
 
 void SquareParams::write(FileStorage& fs) const
 {
     fs << "scoreThreshold" << scoreThreshold << "topK" << topK << "outsideRatio" << outsideRatio
        << "insideRatio" << insideRatio << "wOverlap" << wOverlap << "wDegree" << wDegree << "wLength" << wLength
-       << "wArea" << wArea << "wCenter" << wCenter;
+       << "wArea" << wArea << "wCenter" << wCenter << "distinctSquares" << int(distinctSquares);
 }
 
 namespace {
@@ -488,6 +503,33 @@ void decodeSquares(InputArray _maps, Size inputSize, Size imageSize, const Squar
     auto toImageX = [&](double v) { return v * inX / inputSize.width * imageSize.width; };
     auto toImageY = [&](double v) { return v * inY / inputSize.height * imageSize.height; };
     auto toImage = [&](Point q) { return Point(truncToInt(toImageX(q.x)), truncToInt(toImageY(q.y))); };
+    auto cornersOf = [&](int square) {
+        std::array<Point, 4> q;
+        for (int k = 0; k < 4; k++)
+        {
+            const Corner& c = byClass[k][squares[square].corner[k]];
+            q[k] = toImage(Point(c.x, c.y));
+        }
+        return q;
+    };
+    if (params.distinctSquares)
+    {
+        // The first (best) of each set of four returned corners stays, the order is kept.
+        auto less = [](const std::array<Point, 4>& a, const std::array<Point, 4>& b) {
+            for (int k = 0; k < 4; k++)
+            {
+                if (a[k].x != b[k].x) return a[k].x < b[k].x;
+                if (a[k].y != b[k].y) return a[k].y < b[k].y;
+            }
+            return false;
+        };
+        std::set<std::array<Point, 4>, decltype(less)> seen(less);
+        std::vector<int> distinct;
+        for (int s : order)
+            if (seen.insert(cornersOf(s)).second)
+                distinct.push_back(s);
+        order.swap(distinct);
+    }
 
     if (_squares.needed())
     {
@@ -496,11 +538,9 @@ void decodeSquares(InputArray _maps, Size inputSize, Size imageSize, const Squar
         {
             _squares.create(4, 1, CV_32SC2, int(s), true);
             Mat q = _squares.getMat(int(s));
+            const std::array<Point, 4> corners = cornersOf(order[s]);
             for (int k = 0; k < 4; k++)
-            {
-                const Corner& c = byClass[k][squares[order[s]].corner[k]];
-                q.at<Point>(k) = toImage(Point(c.x, c.y));
-            }
+                q.at<Point>(k) = corners[k];
         }
     }
     if (_scores.needed())
@@ -508,7 +548,7 @@ void decodeSquares(InputArray _maps, Size inputSize, Size imageSize, const Squar
         Mat m(1, int(order.size()), CV_32F);
         for (size_t s = 0; s < order.size(); s++)
             m.at<float>(int(s)) = float(score[order[s]]);
-        m.copyTo(_scores);
+        detail::writeOutput(m, _scores);
     }
     if (_lines.needed())
     {
@@ -516,14 +556,14 @@ void decodeSquares(InputArray _maps, Size inputSize, Size imageSize, const Squar
         for (size_t k = 0; k < merged.size(); k++)
             m.at<Vec4f>(int(k)) = Vec4f(float(toImageX(merged[k].x1)), float(toImageY(merged[k].y1)),
                                         float(toImageX(merged[k].x2)), float(toImageY(merged[k].y2)));
-        m.copyTo(_lines);
+        detail::writeOutput(m, _lines);
     }
     if (_corners.needed())
     {
         Mat m(1, int(candidates.size()), CV_32SC2);
         for (size_t k = 0; k < candidates.size(); k++)
             m.at<Point>(int(k)) = toImage(candidates[k]);
-        m.copyTo(_corners);
+        detail::writeOutput(m, _corners);
     }
 }
 

@@ -37,6 +37,8 @@ const int kRectangles = kRows * (kRows + 1) / 2;          // every band of conti
 // rejects the soft edges of walls and ceilings, which the network finds and which are real lines.
 const double kMinGradient = 1.0;
 
+} // namespace
+
 // log10 of P[Binomial(n, p) >= k]. Where k <= n p the tail is at least about 1/2 and 0 is
 // returned: such a rectangle can never be meaningful, so the exact value does not matter.
 double log10BinomialTail(int n, int k, double p)
@@ -68,8 +70,6 @@ double log10BinomialTail(int n, int k, double p)
     }
     return (first + std::log(sum)) / std::log(10.0);
 }
-
-} // namespace
 
 Mat validationImage(const Mat& blob)
 {

@@ -23,6 +23,7 @@
 #include "layers/fast_convolution_bf16.simd_declarations.hpp"
 
 #include <cctype>
+#include <cstdlib>
 #if defined(__x86_64__) && defined(__linux__) && (defined(__GNUC__) || defined(__clang__)) && defined(MLSD_HAVE_AMX_ASM) && \
     (CV_TRY_AVX512_SKX || CV_AVX512_SKX)
 #include <cpuid.h>
@@ -101,8 +102,34 @@ bool amxUsable()
 }
 #endif
 
+// OPENCV_MLSD_CPU_DISABLE (a list separated by commas, spaces or semicolons, as OpenCV's OPENCV_CPU_DISABLE)
+// names the features this module detects itself, outside OpenCV's dispatch: "AMX". With it a CPU
+// that has AMX runs as one without it, so that the refusal and its tests can be run anywhere.
+bool disabledByEnvironment(const char* feature)
+{
+    const char* list = std::getenv("OPENCV_MLSD_CPU_DISABLE");
+    if (!list)
+        return false;
+    std::string token;
+    for (const char* c = list;; c++)
+    {
+        if (*c && *c != ',' && *c != ' ' && *c != ';')
+        {
+            token += *c;
+            continue;
+        }
+        if (!token.empty() && sameName(token, feature))
+            return true;
+        token.clear();
+        if (!*c)
+            return false;
+    }
+}
+
 Bf16Kernel findBf16Kernel()
 {
+    if (disabledByEnvironment("AMX"))
+        return Bf16Kernel{"none", 0, 0, nullptr, nullptr};
 #if defined(MLSD_HAVE_AMX_CHECK) && CV_TRY_AVX512_SKX && !CV_CPU_FORCE_AVX512_SKX
     if (checkHardwareSupport(CV_CPU_AVX512_SKX) && amxUsable())
         return opt_AVX512_SKX::bf16Kernel();
@@ -202,7 +229,7 @@ FastConvolutionSettings fastConvolutionSettingsFor(const LineSegmentDetector::Pa
                                            "build or CPU lacks");
     if (!int16 && !bf16Available())
         CV_Error(Error::StsNotImplemented, "mlsd: PRECISION_BF16 needs Intel AMX-BF16 (granted to the process by Linux 5.16 or later) "
-                                           "and an x86-64 build with AVX-512, which this build, CPU or OS lacks");
+                                           "and an x86-64 build with AVX-512, which this build, CPU or OS lacks (or OPENCV_MLSD_CPU_DISABLE hides)");
     return settings;
 }
 

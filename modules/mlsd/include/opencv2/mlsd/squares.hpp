@@ -34,7 +34,7 @@ photos of documents and screens. It runs on the output map's grid (256 x 256 for
 */
 struct CV_EXPORTS_W_SIMPLE SquareParams
 {
-    //! The official defaults (`pred_squares`' `params`).
+    //! The official defaults (`pred_squares`' `params`), each square listed once (#distinctSquares).
     CV_WRAP SquareParams();
 
     /** Centre score threshold (official `score`, 0.06): lower than the line mode's 0.10, since a
@@ -58,6 +58,16 @@ struct CV_EXPORTS_W_SIMPLE SquareParams
     CV_PROP_RW float wArea;
     /** Weight of the centre term (official `w_center`, 0.14). */
     CV_PROP_RW float wCenter;
+    /** List each quadrilateral once (default true): the official list repeats a square once per
+        chain of corner candidates that gives the same four corners (corners found on several
+        pairs of lines), so that its first entries are often one square. A repeat is a later
+        entry whose four returned corners equal an earlier one's; the first, best-scored, stays.
+        official() switches it off. */
+    CV_PROP_RW bool distinctSquares;
+
+    /** @brief The official `pred_squares` output exactly, repeats included.
+        @return the defaults with #distinctSquares false. */
+    CV_WRAP static SquareParams official();
 
     /** @brief Reads the fields present in @p fn (names as the members); absent ones keep their value.
         @param fn a map node; an empty node changes nothing. */
