@@ -67,7 +67,7 @@ struct CV_EXPORTS_W_SIMPLE SquareParams
 
     /** @brief The official `pred_squares` output exactly, repeats included.
         @return the defaults with #distinctSquares false. */
-    CV_WRAP static SquareParams official();
+    static SquareParams official();
 
     /** @brief Reads the fields present in @p fn (names as the members); absent ones keep their value.
         @param fn a map node; an empty node changes nothing. */
