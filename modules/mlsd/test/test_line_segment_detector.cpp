@@ -506,6 +506,18 @@ TEST(Mlsd_Detector, an_image_without_segments_goes_through_every_function)
         Mat map;
         ASSERT_NO_THROW(cv::mlsd::drawLineMap(img.size(), lines, map)) << what;
         EXPECT_EQ(countNonZero(map), 0) << what;
+        // The decode functions on maps with no centre (another runtime's output for such an image).
+        const int mapSize[] = {1, 16, 160, 160};
+        Mat maps(4, mapSize, CV_32F, Scalar(-20.f));
+        Mat decoded, decodedScores;
+        ASSERT_NO_THROW(cv::mlsd::decodeSegments(maps, Size(320, 320), img.size(), cv::mlsd::LineSegmentDetector::Params(),
+                                                 decoded, decodedScores, img)) << what;
+        EXPECT_TRUE(decoded.empty()) << what;
+        EXPECT_EQ(decoded.type(), CV_32FC4) << what;
+        EXPECT_EQ(decodedScores.type(), CV_32F) << what;
+        std::vector<std::vector<Point>> decodedSquares;
+        ASSERT_NO_THROW(cv::mlsd::decodeSquares(maps, Size(320, 320), img.size(), cv::mlsd::SquareParams(), decodedSquares)) << what;
+        EXPECT_TRUE(decodedSquares.empty()) << what;
     }
 }
 
