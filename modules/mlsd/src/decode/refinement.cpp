@@ -177,7 +177,7 @@ bool profileAt(const GraySampler& g, const Frame& f, double t, const Settings& s
     }
     for (int j = -J; j <= J; j++)
     {
-        const double* c = level + j + J + 2;
+        const double* c = level + (j + J + 2);
         d[j + J] = (c[2] - c[-2] + 2 * (c[1] - c[-1])) / (8 * s.step);
     }
     int best = 1;
