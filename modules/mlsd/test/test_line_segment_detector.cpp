@@ -273,6 +273,8 @@ TEST(Mlsd_Params, write_then_read_round_trips)
     p.mergeAngle = 4.5f;
     p.mergeDistance = 3.5f;
     p.mergeOverlap = 0.25f;
+    p.refineInImage = false;
+    p.orientByGradient = false;
     p.inputSize = Size(640, 480);
     p.keepAspectRatio = true;
     p.backend = cv::dnn::DNN_BACKEND_OPENCV;
@@ -297,6 +299,8 @@ TEST(Mlsd_Params, write_then_read_round_trips)
     EXPECT_EQ(q.validationAngle, 11.25f);
     EXPECT_EQ(q.nfaThreshold, -2.5f);
     EXPECT_FALSE(q.fitToImage);
+    EXPECT_FALSE(q.refineInImage);
+    EXPECT_FALSE(q.orientByGradient);
     EXPECT_EQ(q.mergeAngle, 4.5f);
     EXPECT_EQ(q.mergeDistance, 3.5f);
     EXPECT_EQ(q.mergeOverlap, 0.25f);

@@ -34,6 +34,8 @@ def official_params():
     p.validateSegments = False
     p.fitToImage = False
     p.mergeDistance = 0
+    p.refineInImage = False
+    p.orientByGradient = False
     p.clipToImage = False
     return p
 
