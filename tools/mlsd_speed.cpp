@@ -94,18 +94,15 @@ void decodeRecords(const std::string& models, const cv::Mat& img, int runs)
         Params validated = standard;
         validated.refineInImage = false;
         std::vector<cv::mlsd::detail::Segment> a, b, c;
+        const auto validatedDecode = [&] {
+            const cv::Mat gray = cv::mlsd::detail::validationImage(blob);
+            cv::mlsd::detail::decodeStages(maps, &gray, nullptr, info.inputSize, img.size(), validated, b);
+        };
         const std::pair<double, double> ms = alternatedMs(
             runs, [&] { cv::mlsd::detail::decodeStages(maps, nullptr, nullptr, info.inputSize, img.size(), official, a); },
-            [&] {
-                const cv::Mat gray = cv::mlsd::detail::validationImage(blob);
-                cv::mlsd::detail::decodeStages(maps, &gray, nullptr, info.inputSize, img.size(), validated, b);
-            });
+            validatedDecode);
         const std::pair<double, double> refined = alternatedMs(
-            runs,
-            [&] {
-                const cv::Mat gray = cv::mlsd::detail::validationImage(blob);
-                cv::mlsd::detail::decodeStages(maps, &gray, nullptr, info.inputSize, img.size(), validated, b);
-            },
+            runs, validatedDecode,
             [&] {
                 const cv::Mat gray = cv::mlsd::detail::validationImage(blob);
                 const cv::Mat image = cv::mlsd::detail::refinementImage(img);

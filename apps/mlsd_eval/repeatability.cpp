@@ -124,6 +124,19 @@ Options readOptions(const app::CommandLine& cl)
     return o;
 }
 
+// A classical detector (LSD, FLD) run on the BGR image's gray, as both read 8-bit gray.
+template <typename T>
+std::function<std::vector<cv::Vec4f>(const cv::Mat&)> onGray(const cv::Ptr<T>& detector)
+{
+    return [detector](const cv::Mat& img) {
+        cv::Mat gray;
+        cv::cvtColor(img, gray, cv::COLOR_BGR2GRAY);
+        std::vector<cv::Vec4f> l;
+        detector->detect(gray, l);
+        return l;
+    };
+}
+
 Detector makeDetector(const Options& o)
 {
     Detector d;
@@ -139,27 +152,11 @@ Detector makeDetector(const Options& o)
         d.pixelCentre = 0.5;  // the image spans [0, W] (mlsd.hpp's coordinates)
     }
     else if (o.method == "lsd")
-    {
-        cv::Ptr<cv::LineSegmentDetector> lsd = cv::createLineSegmentDetector();
-        d.detect = [lsd](const cv::Mat& img) {
-            cv::Mat gray;
-            cv::cvtColor(img, gray, cv::COLOR_BGR2GRAY);
-            std::vector<cv::Vec4f> l;
-            lsd->detect(gray, l);
-            return l;
-        };
-    }
+        d.detect = onGray(cv::createLineSegmentDetector());
     else
     {
 #ifdef MLSD_WITH_XIMGPROC
-        cv::Ptr<cv::ximgproc::FastLineDetector> fld = cv::ximgproc::createFastLineDetector();
-        d.detect = [fld](const cv::Mat& img) {
-            cv::Mat gray;
-            cv::cvtColor(img, gray, cv::COLOR_BGR2GRAY);
-            std::vector<cv::Vec4f> l;
-            fld->detect(gray, l);
-            return l;
-        };
+        d.detect = onGray(cv::ximgproc::createFastLineDetector());
 #else
         die("--method fld needs OpenCV's ximgproc module, which this build lacks");
 #endif

@@ -285,7 +285,8 @@ private:
         if (measure || detail::decodeReadsImage(params))
         {
             gray = detail::validationImage(blob);
-            image8u = detail::refinementImage(image);
+            if (params.refineInImage)
+                image8u = detail::refinementImage(image);
         }
         detail::decodeStages(maps, gray.empty() ? nullptr : &gray, image8u.empty() ? nullptr : &image8u, inputSize,
                              image.size(), params, segments);

@@ -141,7 +141,8 @@ void decodeSegments(InputArray _maps, Size inputSize, Size imageSize, const Line
         Mat blob;
         detail::makeInputBlob(image, inputSize, 3, blob);
         gray = detail::validationImage(blob);
-        image8u = detail::refinementImage(image);
+        if (params.refineInImage)
+            image8u = detail::refinementImage(image);
     }
     std::vector<detail::Segment> segments;
     detail::decodeStages(maps, gray.empty() ? nullptr : &gray, image8u.empty() ? nullptr : &image8u, inputSize, imageSize,
