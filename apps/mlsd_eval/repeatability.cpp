@@ -2,6 +2,7 @@
 
 #include "repeatability.hpp"
 #include "app_utils.hpp"
+#include "view_pairs.hpp"
 
 #include <opencv2/mlsd.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -13,7 +14,6 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdint>
 #include <cstdio>
 #include <functional>
 #include <limits>
@@ -24,6 +24,8 @@
 namespace repeatability {
 
 using app::die;
+using app::mapPoint;
+using app::randomHomography;
 
 const char* const kKeys =
     "{repeatability   | false   | instead of sAP: repeatability and localisation of the segments between an image and a random homography of it (SOLD2 and DeepLSD's protocol), with --images and one of --model, --method }"
@@ -234,12 +236,6 @@ std::vector<std::string> imagePaths(const Options& o)
     return paths;
 }
 
-cv::Point2d mapPoint(const cv::Matx33d& H, const cv::Point2d& p)
-{
-    const cv::Vec3d q = H * cv::Vec3d(p.x, p.y, 1.0);
-    return cv::Point2d(q[0] / q[2], q[1] / q[2]);
-}
-
 // H moved from pixel-centre coordinates into a detector's, whose pixel centres lie at +c.
 cv::Matx33d inDetectorCoordinates(const cv::Matx33d& H, double c)
 {
@@ -298,11 +294,10 @@ double overlap(const Segment& shorter, const Segment& longer)
     return std::max(shared, 0.0) / cv::norm(shorter.p2 - shorter.p1);
 }
 
-// d_s (repeatability.hpp): the mean end-point distance under the better pairing of the end
-// points, a segment having no direction.
+// d_s (repeatability.hpp).
 double structuralDistance(const Segment& a, const Segment& b)
 {
-    return std::min(cv::norm(a.p1 - b.p1) + cv::norm(a.p2 - b.p2), cv::norm(a.p1 - b.p2) + cv::norm(a.p2 - b.p1)) / 2;
+    return app::structuralDistance(a.p1, a.p2, b.p1, b.p2);
 }
 
 // d_o (repeatability.hpp); infinite where it would compare segments that share too little of a
@@ -344,30 +339,6 @@ Matches& Matches::operator+=(const Matches& o)
     sum5 += o.sum5;
     orthSum5 += o.orthSum5;
     return *this;
-}
-
-// The homography of pair @p pair of image @p index (repeatability.hpp), on pixel-centre coordinates.
-cv::Matx33d randomHomography(cv::Size size, unsigned seed, int index, int pair)
-{
-    // One stream per (seed, image, pair); the odd multipliers spread neighbouring indices over the
-    // 64-bit state, so that they do not start cv::RNG from neighbouring states.
-    const uint64_t state = (uint64_t(seed) << 32 | uint32_t(index)) * 0x9E3779B97F4A7C15ull ^ (uint64_t(pair) + 1) * 0xBF58476D1CE4E5B9ull;
-    cv::RNG rng(state ? state : 1);
-    const double w = size.width - 1, h = size.height - 1;
-    const std::vector<cv::Point2f> corners = {{0, 0}, {float(w), 0}, {float(w), float(h)}, {0, float(h)}};
-    std::vector<cv::Point2f> moved;
-    for (const cv::Point2f& p : corners)
-    {
-        const double dx = rng.uniform(-0.2, 0.2) * w, dy = rng.uniform(-0.2, 0.2) * h;
-        moved.push_back(p + cv::Point2f(float(dx), float(dy)));
-    }
-    const cv::Matx33d perspective(cv::getPerspectiveTransform(corners, moved));
-    const double angle = rng.uniform(-15.0, 15.0), scale = rng.uniform(0.8, 1.2);
-    const cv::Point2d centre(w / 2, h / 2);
-    const cv::Matx23d r(cv::getRotationMatrix2D(cv::Point2f(centre), angle, scale));
-    const cv::Matx33d H = cv::Matx33d(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), 0, 0, 1) * perspective;
-    const cv::Point2d c = mapPoint(H, centre);
-    return cv::Matx33d(1, 0, centre.x - c.x, 0, 1, centre.y - c.y, 0, 0, 1) * H;
 }
 
 // Both directions of one pair: view 1's segments against view 2's, mapped back into view 1, where

@@ -12,7 +12,8 @@
 // (S, i, k) alone, so the pairs do not depend on the order of the work: each corner of the image
 // moved by up to 20% of the side along each axis (perspective), then a rotation of up to 15
 // degrees and a scale of 0.8-1.2 about the centre, then the translation that puts the centre back
-// on the centre. View 2 is cv::warpPerspective(view 1, H), same size, bilinear, black outside.
+// on the centre (apps/common/view_pairs.hpp, which the line_matching sample shares). View 2 is
+// cv::warpPerspective(view 1, H), same size, bilinear, black outside.
 // Besides, one integer shift per image: view 2 = view 1 moved by (+7, -5) px (cv::warpAffine,
 // black outside). That warp resamples nothing, so what changes is only where the content falls on
 // the detector's own grids (LSD's 0.8 sub-sampling, M-LSD's resize to S x S, its half-resolution
