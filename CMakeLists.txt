@@ -11,7 +11,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(MLSD_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(MLSD_BUILD_SAMPLES "Build the teaching samples (samples/: lsd_side_by_side, mlsd_video)" ON)
+option(MLSD_BUILD_SAMPLES "Build the teaching samples (samples/: lsd_side_by_side, mlsd_video, line_matching)" ON)
 # The tools were samples once: MLSD_BUILD_SAMPLES=OFF alone still leaves them out.
 option(MLSD_BUILD_APPS "Build the command-line tools (apps/: mlsd_detect, mlsd_eval, mlsd_scan, compare_lsd)" ${MLSD_BUILD_SAMPLES})
 option(MLSD_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
@@ -22,9 +22,10 @@ set(MLSD_TEST_DATA_PATH "${CMAKE_SOURCE_DIR}/../shared/testdata" CACHE PATH
     "Default test data folder (overridden at run time by the MLSD_TEST_DATA_PATH environment variable)")
 
 # Optional: ximgproc (libopencv-contrib-dev) for the FastLineDetector comparisons, videoio for
-# mlsd_video, used where the OpenCV found has them and this list names them (the aarch64
-# cross-build empties it: its sysroot carries only the modules the library needs).
-set(MLSD_OPTIONAL_OPENCV_MODULES "ximgproc;videoio" CACHE STRING "Optional OpenCV modules the samples and tools use where present")
+# mlsd_video, line_descriptor (libopencv-contrib-dev) for line_matching's LBD descriptors, used
+# where the OpenCV found has them and this list names them (the aarch64 cross-build empties it:
+# its sysroot carries only the modules the library needs).
+set(MLSD_OPTIONAL_OPENCV_MODULES "ximgproc;videoio;line_descriptor" CACHE STRING "Optional OpenCV modules the samples and tools use where present")
 # No version in find_package: OpenCV's version file accepts only its own major version, and
 # the message below says more than CMake's "not compatible" would.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs dnn OPTIONAL_COMPONENTS ${MLSD_OPTIONAL_OPENCV_MODULES})
@@ -32,7 +33,7 @@ if(NOT OpenCV_VERSION_MAJOR EQUAL 4)
   message(FATAL_ERROR "mlsd needs OpenCV 4 (tested: 4.6 and 4.10); found OpenCV ${OpenCV_VERSION} in ${OpenCV_DIR}. "
           "What OpenCV 5 changes for this module, and the plan: doc/opencv5.md. Point OpenCV_DIR at an OpenCV 4.")
 endif()
-foreach(m ximgproc videoio)
+foreach(m ximgproc videoio line_descriptor)
   if(TARGET opencv_${m} AND m IN_LIST MLSD_OPTIONAL_OPENCV_MODULES)
     set(MLSD_USE_${m} ON)
   else()

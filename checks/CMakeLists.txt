@@ -54,6 +54,10 @@ if(TARGET mlsd_video)
   mlsd_add_check(Mlsd_Samples.mlsd_video_on_a_sequence_of_shared_images samples samples_smoke video
                  $<TARGET_FILE:mlsd_video> ${image_check} ${models} ${data})
 endif()
+if(TARGET line_matching)
+  mlsd_add_check(Mlsd_Samples.line_matching_finds_correct_lbd_matches_across_a_homography samples line_matching_check
+                 $<TARGET_FILE:line_matching> ${image_check} ${models} ${data})
+endif()
 
 # mlsd_eval against the official pipeline's figures on the development set
 # (shared testdata/wireframe49/README: display and evaluation settings).

@@ -12,3 +12,11 @@ if(MLSD_USE_videoio)
   target_link_libraries(mlsd_video PRIVATE mlsd::mlsd opencv_videoio)
   mlsd_install_program(mlsd_video)
 endif()
+
+# LBD matching of M-LSD's segments beside LSDDetector's, where the OpenCV found has line_descriptor.
+if(MLSD_USE_line_descriptor)
+  add_executable(line_matching line_matching.cpp)
+  target_include_directories(line_matching PRIVATE ${CMAKE_SOURCE_DIR}/apps/common)
+  target_link_libraries(line_matching PRIVATE mlsd::mlsd opencv_line_descriptor opencv_imgcodecs opencv_imgproc)
+  mlsd_install_program(line_matching)
+endif()
