@@ -92,8 +92,8 @@ CV_EXPORTS dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const s
 //! @p settings no kernel.
 CV_EXPORTS int configureFastConvolutions(dnn::Net& net, const FastConvolutionSettings& settings);
 
-//! Whether @p layer of an imported net is a fast convolution layer (for the timing tool's
-//! per-layer records).
+//! Whether @p layer of an imported net is a fast convolution layer or an inverted-residual block
+//! (for the timing tool's per-layer records).
 CV_EXPORTS bool isFastConvolutionLayer(const dnn::Layer& layer);
 
 //! The bytes of a model file, with the loader's checks (exists, not empty, plausible size).

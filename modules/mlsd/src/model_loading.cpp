@@ -60,7 +60,13 @@ dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const std::string&
     info = normalizeGraph(model, modelName);
     padIntoConvolution(*model.mutable_graph(), modelName);
     if (fastConvolution.kernel)
+    {
         routeFastConvolutions(model);
+        // The fused blocks run FP32 (and so under PRECISION_INT16, which leaves the 1x1 and
+        // depthwise layers FP32 anyway); PRECISION_BF16 keeps them apart, its 1x1 layers on tiles.
+        if (fastConvolution.precision != LineSegmentDetector::PRECISION_BF16)
+            fuseInvertedResiduals(model);
+    }
 
     std::string normalised;
     if (!model.SerializeToString(&normalised))

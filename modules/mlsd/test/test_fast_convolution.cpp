@@ -408,6 +408,121 @@ TEST(Mlsd_FastConvolution, stride2_stem_matches_cv_dnn_with_every_kernel)
     }
 }
 
+// A MobileNetV2 block: x -> 1x1 expand -> ReLU6 -> depthwise 3x3 (stride 1 with pads 1, or 2 with
+// SAME_UPPER, as padIntoConvolution writes the released models') -> ReLU6 -> 1x1 project [-> + x].
+struct BlockCase
+{
+    int cin, expanded, cout, h, w, stride;
+    bool residual;
+};
+
+onnx::ModelProto blockModel(const BlockCase& c)
+{
+    using namespace onnx_builder;
+    RNG rng(777);
+    onnx::ModelProto m = model("block");
+    onnx::GraphProto* g = m.mutable_graph();
+    const int ho = (c.h + c.stride - 1) / c.stride, wo = (c.w + c.stride - 1) / c.stride;
+    addValue(g->add_input(), "x", {1, c.cin, c.h, c.w});
+    addValue(g->add_output(), "y", {1, c.cout, ho, wo});
+    addFloatTensor(g, "we", {c.expanded, c.cin, 1, 1}, rng, 2.f / std::sqrt(float(c.cin)));
+    addFloatTensor(g, "be", {c.expanded}, rng, 0.5f);
+    addFloatTensor(g, "wd", {c.expanded, 1, 3, 3}, rng, 0.5f);
+    addFloatTensor(g, "bd", {c.expanded}, rng, 0.5f);
+    addFloatTensor(g, "wp", {c.cout, c.expanded, 1, 1}, rng, 1.f / std::sqrt(float(c.expanded)));
+    addFloatTensor(g, "bp", {c.cout}, rng, 0.5f);
+    auto conv = [&](const char* name, const char* in, const char* w, const char* b, const char* out, int k, int stride, int group) {
+        onnx::NodeProto* n = addNode(g, "Conv", name, {in, w, b}, {out});
+        addInts(n, "kernel_shape", {k, k});
+        addInts(n, "strides", {stride, stride});
+        if (group != 1)
+            addInt(n, "group", group);
+        if (k == 3 && stride == 2)
+        {
+            onnx::AttributeProto* pad = n->add_attribute();
+            pad->set_name("auto_pad");
+            pad->set_type(onnx::AttributeProto::STRING);
+            pad->set_s("SAME_UPPER");
+        }
+        else
+            addInts(n, "pads", std::vector<int64_t>(4, k == 3 ? 1 : 0));
+    };
+    auto clip = [&](const char* name, const char* in, const char* out) {
+        onnx::NodeProto* r = addNode(g, "Clip", name, {in}, {out});
+        addFloat(r, "min", 0.f);
+        addFloat(r, "max", 6.f);
+    };
+    conv("expand", "x", "we", "be", "e", 1, 1, 1);
+    clip("expand_relu6", "e", "er");
+    conv("depthwise", "er", "wd", "bd", "d", 3, c.stride, c.expanded);
+    clip("depthwise_relu6", "d", "dr");
+    conv("project", "dr", "wp", "bp", c.residual ? "p" : "y", 1, 1, 1);
+    if (c.residual)
+        addNode(g, "Add", "add", {"p", "x"}, {"y"});
+    return m;
+}
+
+// The fused block (src/layers/inverted_residual_layer.cpp) against cv::dnn's own three layers,
+// with every kernel, at sizes that leave partial tiles, vectors and steps, and at strides 1 and 2
+// (an odd size at stride 2 pads one row and column before); bit-identical for 1, 2 and 3 threads.
+TEST(Mlsd_FastConvolution, inverted_residual_block_matches_cv_dnn_with_every_kernel)
+{
+    const BlockCase cases[] = {{16, 96, 24, 40, 40, 2, false}, {24, 144, 24, 13, 17, 1, true}, {32, 192, 32, 20, 20, 1, true},
+                               {64, 384, 64, 9, 11, 1, true},  {24, 144, 32, 15, 13, 2, false}, {4, 8, 6, 5, 3, 1, false},
+                               {16, 96, 16, 70, 83, 1, true}};
+    const int threads = getNumThreads();
+    for (const BlockCase& c : cases)
+    {
+        const std::string name = std::to_string(c.cin) + "->" + std::to_string(c.expanded) + "->" + std::to_string(c.cout) + " " +
+                                 std::to_string(c.h) + "x" + std::to_string(c.w) + " s" + std::to_string(c.stride) +
+                                 (c.residual ? " +x" : "");
+        Mat input(std::vector<int>{1, c.cin, c.h, c.w}, CV_32F);
+        randu(input, -3.f, 3.f);
+        const onnx::ModelProto stock = blockModel(c);
+        const Mat ref = forward(stock, input);
+        const double maxRef = cv::norm(ref, NORM_INF);
+        for (const std::string& kernel : kernels())
+        {
+            SCOPED_TRACE("kernel " + kernel + ", " + name);
+            onnx::ModelProto fused = stock;
+            ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(fused), 2);
+            ASSERT_EQ(cv::mlsd::detail::fuseInvertedResiduals(fused), 1);
+            ASSERT_EQ(fused.graph().node_size(), 1);
+            std::vector<std::string> types;
+            const Mat got = forward(fused, input, &types, settingsFor(kernel));
+            EXPECT_EQ(std::count(types.begin(), types.end(), "MlsdInvertedResidual"), 1);
+            ASSERT_EQ(got.size, ref.size);
+            EXPECT_LE(cv::norm(ref, got, NORM_INF), 2e-5 * std::max(1.0, maxRef)) << "max |ref| " << maxRef;
+            for (int t : {1, 3})
+            {
+                setNumThreads(t);
+                const Mat again = forward(fused, input, nullptr, settingsFor(kernel));
+                setNumThreads(threads);
+                EXPECT_EQ(cv::norm(got, again, NORM_INF), 0.0) << t << " threads";
+            }
+        }
+    }
+}
+
+// Only whole blocks are fused: a depthwise convolution whose output is read twice, or whose
+// expand has no ReLU6, stays three layers.
+TEST(Mlsd_FastConvolution, inverted_residual_fusion_leaves_other_shapes_alone)
+{
+    onnx::ModelProto twice = blockModel(BlockCase{16, 32, 16, 8, 8, 1, false});
+    *twice.mutable_graph()->add_output() = twice.graph().output(0);
+    twice.mutable_graph()->mutable_output(1)->set_name("dr");
+    ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(twice), 2);
+    EXPECT_EQ(cv::mlsd::detail::fuseInvertedResiduals(twice), 0);
+
+    onnx::ModelProto noRelu6 = blockModel(BlockCase{16, 32, 16, 8, 8, 1, false});
+    onnx::GraphProto* g = noRelu6.mutable_graph();
+    for (int i = 0; i < g->node_size(); i++)
+        if (g->node(i).name() == "expand_relu6")
+            g->mutable_node(i)->set_op_type("Relu"), g->mutable_node(i)->clear_attribute();
+    ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(noRelu6), 2);
+    EXPECT_EQ(cv::mlsd::detail::fuseInvertedResiduals(noRelu6), 0);
+}
+
 TEST(Mlsd_FastConvolution, leaves_other_convolutions_alone)
 {
     // Stride 2 with explicit padding (of stride 2, only the SAME_UPPER stem is routed),

@@ -33,6 +33,13 @@ CV_EXPORTS int padIntoConvolution(onnx::GraphProto& graph, const std::string& mo
 //! configureFastConvolutions() (mlsd_stages.hpp) has given its layers those, as the loader does.
 CV_EXPORTS int routeFastConvolutions(onnx::ModelProto& model);
 
+//! graph/speed_rewrites.cpp: after routeFastConvolutions(), each MobileNetV2 block (a routed 1x1
+//! expand with ReLU6, a depthwise 3x3 of stride 1 or 2 with ReLU6, a routed 1x1 project, with
+//! the block's input as residual or none) becomes one inverted-residual node
+//! (layers/inverted_residual.hpp), the layer registered; returns how many. Like the routed nodes,
+//! they run once configureFastConvolutions() has given them a kernel.
+CV_EXPORTS int fuseInvertedResiduals(onnx::ModelProto& model);
+
 }}} // namespace cv::mlsd::detail
 
 #endif

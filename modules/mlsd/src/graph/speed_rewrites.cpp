@@ -14,11 +14,15 @@
 //     (configureFastConvolutions, mlsd_stages.hpp). Every such layer is routed on every version,
 //     also the few shapes where a newer cv::dnn's own Winograd is as fast layer by layer: one
 //     engine for the whole network is no slower and gives the same lines everywhere.
+//  3. fuseInvertedResiduals: the encoder's MobileNetV2 blocks, routed 1x1 expand + ReLU6 ->
+//     depthwise 3x3 + ReLU6 -> routed 1x1 project (+ the residual), become one inverted-residual
+//     layer (layers/inverted_residual_layer.cpp), which never writes the expanded tensor out.
 
 #include "../precomp.hpp"
 #include "graph_rewrites.hpp"
 #include "onnx_graph.hpp"
 #include "../layers/fast_convolution.hpp"
+#include "../layers/inverted_residual.hpp"
 
 #include <onnx/onnx_pb.h>
 
@@ -195,6 +199,96 @@ int routeFastConvolutions(onnx::ModelProto& model)
     }
     deleteNodes(graph, adds);
     return renamed;
+}
+
+int fuseInvertedResiduals(onnx::ModelProto& model)
+{
+    CV_TRACE_FUNCTION();
+    registerInvertedResidualLayer();
+    onnx::GraphProto& graph = *model.mutable_graph();
+    const Initializers inits = initializers(graph);
+    const std::unordered_map<std::string, int> uses = useCounts(graph);
+    const std::unordered_map<std::string, int> producer = producerIndex(graph);
+    auto attr = [](const onnx::NodeProto& n, const char* name, int64_t def) {
+        const onnx::AttributeProto* a = findAttr(n, name);
+        return a ? a->i() : def;
+    };
+    auto dims = [&](const std::string& tensor) {
+        std::vector<int64_t> d;
+        if (inits.count(tensor))
+            for (int64_t v : inits.at(tensor)->dims())
+                d.push_back(v);
+        return d;
+    };
+    // The node making @p tensor, when it is read by that one node only and is no graph output.
+    auto soleProducer = [&](const std::string& tensor) -> onnx::NodeProto* {
+        const auto it = producer.find(tensor), u = uses.find(tensor);
+        if (it == producer.end() || u == uses.end() || u->second != 1 || isGraphOutput(graph, tensor))
+            return nullptr;
+        return graph.mutable_node(it->second);
+    };
+    // A routed 1x1 convolution with a bias (inputs: x, weight, bias, and the residual where fused).
+    auto routed1x1 = [&](const onnx::NodeProto* n) {
+        if (!n || n->op_type() != kFastConvolutionOp || n->input_size() < 3 || attr(*n, "mlsd_stride", 1) != 1)
+            return false;
+        const std::vector<int64_t> w = dims(n->input(1));
+        return w.size() == 4 && w[2] == 1 && w[3] == 1 && dims(n->input(2)).size() == 1;
+    };
+
+    int fused = 0;
+    std::vector<int> dropped;
+    for (int i = 0; i < graph.node_size(); i++)
+    {
+        onnx::NodeProto& project = *graph.mutable_node(i);
+        if (!routed1x1(&project) || attr(project, "mlsd_activation", 0) != fast_convolution::ACT_NONE)
+            continue;
+        onnx::NodeProto* clip = soleProducer(project.input(0));
+        if (!clip || clip->op_type() != "Clip" || clip->input_size() != 1 || !findAttr(*clip, "min") || !findAttr(*clip, "max") ||
+            findAttr(*clip, "min")->f() != 0.f || findAttr(*clip, "max")->f() != 6.f)
+            continue;
+        onnx::NodeProto* depthwise = soleProducer(clip->input(0));
+        if (!depthwise || depthwise->op_type() != "Conv" || depthwise->input_size() != 3)
+            continue;
+        onnx::NodeProto* expand = soleProducer(depthwise->input(0));
+        if (!routed1x1(expand) || attr(*expand, "mlsd_activation", 0) != fast_convolution::ACT_RELU6 ||
+            attr(*expand, "mlsd_residual", 0) != 0)
+            continue;
+        // The depthwise 3x3: one group per expanded channel, stride 1 with pads 1 or stride 2
+        // with SAME_UPPER (padIntoConvolution's form of TensorFlow's padding), no dilation.
+        const int64_t channels = dims(expand->input(1)).at(0);
+        const std::vector<int64_t> wd = dims(depthwise->input(1));
+        const std::vector<int64_t> strides = intsAttr(*depthwise, "strides", {1, 1});
+        const onnx::AttributeProto* autoPad = findAttr(*depthwise, "auto_pad");
+        const std::string padMode = autoPad ? autoPad->s() : std::string("NOTSET");
+        const bool stride1 = strides == std::vector<int64_t>{1, 1} && padMode == "NOTSET" &&
+                             intsAttr(*depthwise, "pads", {0, 0, 0, 0}) == std::vector<int64_t>(4, 1);
+        const bool stride2 = strides == std::vector<int64_t>{2, 2} && padMode == "SAME_UPPER" &&
+                             intsAttr(*depthwise, "pads", {0, 0, 0, 0}) == std::vector<int64_t>(4, 0);
+        if (wd != std::vector<int64_t>{channels, 1, 3, 3} || attr(*depthwise, "group", 1) != channels ||
+            intsAttr(*depthwise, "dilations", {1, 1}) != std::vector<int64_t>{1, 1} || !(stride1 || stride2) ||
+            dims(depthwise->input(2)) != std::vector<int64_t>{channels} || dims(project.input(1)).at(1) != channels)
+            continue;
+        // A residual fused into the projection must be the block's input.
+        const bool residual = attr(project, "mlsd_residual", 0) != 0;
+        if (residual && (stride2 || project.input_size() != 4 || project.input(3) != expand->input(0)))
+            continue;
+
+        onnx::NodeProto block;
+        block.set_op_type(kInvertedResidualOp);
+        block.set_name(project.name().empty() ? project.output(0) : project.name());
+        for (const std::string& in : {expand->input(0), expand->input(1), expand->input(2), depthwise->input(1),
+                                      depthwise->input(2), project.input(1), project.input(2)})
+            block.add_input(in);
+        block.add_output(project.output(0));
+        *block.add_attribute() = intAttr("mlsd_stride", stride2 ? 2 : 1);
+        *block.add_attribute() = intAttr("mlsd_residual", residual ? 1 : 0);
+        for (const std::string* made : {&depthwise->input(0), &clip->input(0), &project.input(0)})
+            dropped.push_back(producer.at(*made));  // expand, depthwise, clip
+        project = block;
+        fused++;
+    }
+    deleteNodes(graph, dropped);
+    return fused;
 }
 
 }}} // namespace cv::mlsd::detail

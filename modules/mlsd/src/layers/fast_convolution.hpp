@@ -55,6 +55,19 @@ struct Problem
     int outWidth, rowLen, outRows;
 };
 
+//! A Problem of packed weights (packDirectWeights) and their bias, everything else zero: the
+//! caller sets the planes.
+inline Problem directProblem(int cin, const float* weights, const float* bias, int cout, int activation)
+{
+    Problem p = Problem();
+    p.cin = cin;
+    p.weights = weights;
+    p.bias = bias;
+    p.cout = cout;
+    p.activation = activation;
+    return p;
+}
+
 //! Where the flattened position @p q goes in an outRows x outWidth plane (Problem::outWidth > 0),
 //! -1 where it is dropped (a padding column, or past the last row).
 inline long outputIndex(int q, int outWidth, int rowLen, int outRows)
@@ -108,6 +121,41 @@ struct WinogradChunk
     size_t outPlaneStride, outRowLen, outPhaseOffset;
 };
 
+// One output row of a depthwise 3x3 convolution (the inverted-residual layer's middle step):
+// out[x] = activation(bias + sum over ky, kx of weights[3 ky + kx] * rows[ky][stride x + kx - padLeft]).
+// The rows are padded: readable, and zero, from index -1 to width + kDepthwiseSlack - 1, so
+// that no kernel tests a bound; the output is written in whole vectors, up to outWidth rounded up
+// to the kernel's vec.
+struct DepthwiseRow
+{
+    const float* rows[3];  //!< the three input rows (a padded row of zeros above or below the image)
+    int width, stride, padLeft;
+    const float* weights;  //!< 9, row by row
+    float bias;
+    int activation;        //!< Activation
+    float* out;
+    int outWidth;
+};
+
+//! Zero floats a DepthwiseRow's rows need past their width: the reads of a last vector of up to
+//! 16 outputs at stride 2, with room.
+const int kDepthwiseSlack = 40;
+
+//! Output x of a DepthwiseRow, one tap at a time: the reference the vector kernels are tested
+//! against.
+inline float depthwiseAt(const DepthwiseRow& r, int x)
+{
+    float acc = r.bias;
+    for (int ky = 0; ky < 3; ky++)
+        for (int kx = 0; kx < 3; kx++)
+            acc += r.weights[ky * 3 + kx] * r.rows[ky][r.stride * x + kx - r.padLeft];
+    if (r.activation != ACT_NONE)
+        acc = acc > 0.f ? acc : 0.f;
+    if (r.activation == ACT_RELU6)
+        acc = acc < 6.f ? acc : 6.f;
+    return acc;
+}
+
 // One entry per kernel build; run3 (3x3) and run1 (1x1) compute tiles [tileBegin, tileEnd) of
 // tileSize positions for all output channels; mr is the channel blocking of the packed weights.
 // The scalar reference has no Winograd transforms (null): the layer then runs its 3x3 layers
@@ -122,7 +170,27 @@ struct Kernel
     int vec;  //!< floats per vector: Winograd tile rows are padded to a multiple of it
     void (*winogradInput)(const WinogradChunk& w);   //!< F(4x4, 3x3) transforms
     void (*winogradOutput)(const WinogradChunk& w);
+    void (*depthwise)(const DepthwiseRow& r);        //!< depthwise 3x3, stride 1 or 2
 };
+
+//! A convolution's weights [cout][cin][taps] (and bias, or none) packed as run3 / run1 read them:
+//! per block of mr output channels, per input channel and tap, the mr weights side by side; zero
+//! past cout.
+inline void packDirectWeights(const float* w, const float* b, int cout, int cin, int taps, int mr,
+                              std::vector<float>& packed, std::vector<float>& bias)
+{
+    const int blocks = (cout + mr - 1) / mr;
+    packed.assign(size_t(blocks) * cin * taps * mr, 0.f);
+    bias.assign(size_t(blocks) * mr, 0.f);
+    for (int o = 0; o < cout; o++)
+    {
+        for (int c = 0; c < cin; c++)
+            for (int k = 0; k < taps; k++)
+                packed[((size_t(o / mr) * cin + c) * taps + k) * mr + o % mr] = w[(size_t(o) * cin + c) * taps + k];
+        if (b)
+            bias[o] = b[o];
+    }
+}
 
 // INT16 3x3 direct convolution (fast_convolution_int16.simd.hpp): quantised inputs, 2 channels
 // per 32-bit lane, s16 weights, int32 sums turned back into floats per output channel.

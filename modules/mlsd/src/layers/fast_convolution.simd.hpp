@@ -22,6 +22,8 @@
 
 #include <opencv2/core/hal/intrin.hpp>
 
+#include <algorithm>
+
 namespace cv {
 namespace mlsd {
 namespace detail {
@@ -245,6 +247,48 @@ void winogradOutput(const WinogradChunk& w)
     }
 }
 
+// Depthwise 3x3 along one output row, VEC outputs at a time (the padded rows make every vector
+// whole; stride 2 reads even and odd columns apart), the taps summed in depthwiseAt()'s order.
+void depthwise(const DepthwiseRow& r)
+{
+    const v_float32 zero = vx_setzero_f32(), six = vx_setall_f32(6.f), bias = vx_setall_f32(r.bias);
+    v_float32 w[9];
+    for (int k = 0; k < 9; k++)
+        w[k] = vx_setall_f32(r.weights[k]);
+    const int pl = r.padLeft;
+    if (r.stride == 1)
+    {
+        for (int x = 0; x < r.outWidth; x += VEC)
+        {
+            v_float32 acc = bias;
+            for (int ky = 0; ky < 3; ky++)
+            {
+                const float* row = r.rows[ky] + x - pl;
+                acc = v_fma(vx_load(row), w[3 * ky], acc);
+                acc = v_fma(vx_load(row + 1), w[3 * ky + 1], acc);
+                acc = v_fma(vx_load(row + 2), w[3 * ky + 2], acc);
+            }
+            v_store(r.out + x, activate(acc, r.activation, zero, six));
+        }
+        return;
+    }
+    for (int x = 0; x < r.outWidth; x += VEC)
+    {
+        v_float32 acc = bias;
+        for (int ky = 0; ky < 3; ky++)
+        {
+            const float* row = r.rows[ky] + 2 * x - pl;
+            v_float32 even, odd, even2, odd2;
+            v_load_deinterleave(row, even, odd);
+            v_load_deinterleave(row + 2, even2, odd2);
+            acc = v_fma(even, w[3 * ky], acc);
+            acc = v_fma(odd, w[3 * ky + 1], acc);
+            acc = v_fma(even2, w[3 * ky + 2], acc);
+        }
+        v_store(r.out + x, activate(acc, r.activation, zero, six));
+    }
+}
+
 // The name of the instruction set this file is compiled for, as OpenCV names its dispatch modes.
 const char* isaName()
 {
@@ -269,14 +313,14 @@ const char* isaName()
 
 Kernel simdKernel()
 {
-    return Kernel{isaName(), MR, VEC * NR, run3, run1, VEC, winogradInput, winogradOutput};
+    return Kernel{isaName(), MR, VEC * NR, run3, run1, VEC, winogradInput, winogradOutput, depthwise};
 }
 
 #else  // !CV_SIMD
 
 Kernel simdKernel()
 {
-    return Kernel{"none", 0, 0, nullptr, nullptr, 0, nullptr, nullptr};
+    return Kernel{"none", 0, 0, nullptr, nullptr, 0, nullptr, nullptr, nullptr};
 }
 
 #endif  // CV_SIMD

@@ -20,6 +20,7 @@
 
 #include "../precomp.hpp"
 #include "fast_convolution.hpp"
+#include "inverted_residual.hpp"
 
 #include <opencv2/dnn/layer.details.hpp>
 #include <opencv2/dnn/shape_utils.hpp>
@@ -73,19 +74,9 @@ public:
         // Weights packed as the kernel reads them: per block of mr output channels, per input
         // channel and tap, the mr weights side by side (broadcast one by one).
         const int mr = kernel.mr, blocksN = (cout + mr - 1) / mr;
-        packed.assign(size_t(blocksN) * cin * taps * mr, 0.f);
-        bias.assign(size_t(blocksN) * mr, 0.f);
         const float* w = blobs[0].ptr<float>();
-        for (int o = 0; o < cout; o++)
-            for (int c = 0; c < cin; c++)
-                for (int k = 0; k < taps; k++)
-                    packed[((size_t(o / mr) * cin + c) * taps + k) * mr + o % mr] = w[(size_t(o) * cin + c) * taps + k];
-        if (blobs.size() == 2)
-        {
-            Mat b = blobs[1].reshape(1, 1);
-            for (int o = 0; o < cout; o++)
-                bias[o] = b.at<float>(o);
-        }
+        Mat b = blobs.size() == 2 ? blobs[1].reshape(1, 1) : Mat();
+        fast_convolution::packDirectWeights(w, b.empty() ? nullptr : b.ptr<float>(), cout, cin, taps, mr, packed, bias);
         blocks = blocksN;
 
         // PRECISION_INT16: the 3x3 layers run the INT16 kernel, direct (the 1x1 ones, memory-bound
@@ -183,12 +174,7 @@ public:
             return false;
         }
         if (useWinograd(inputs[0][2], inputs[0][3]))
-        {
-            const WinogradGeometry g = winogradGeometry(inputs[0][2], inputs[0][3]);
-            internals.assign(1, dnn::MatShape{1, int(size_t(cin) * g.planeStride)});
-            internals.push_back(dnn::MatShape{1, int(size_t(cout) * g.outPlaneStride)});
-            return false;
-        }
+            return false;  // band buffers of its own, per thread
         const Geometry g = geometry(inputs[0][2], inputs[0][3], kernel.tileSize);
         internals.assign(1, dnn::MatShape{1, int(size_t(cin) * g.planeStride)});
         return false;
@@ -217,7 +203,7 @@ public:
         if (runsInt16)
             return forwardInt16(src, skip, dst, internals);
         if (useWinograd(src.size[2], src.size[3]))
-            return forwardWinograd(src, skip, dst, internals);
+            return forwardWinograd(src, skip, dst);
         const int H = src.size[2], W = src.size[3], d = dilation;
         const Geometry g = geometry(H, W, kernel.tileSize);
         float* padded = internals[0].ptr<float>();
@@ -531,111 +517,82 @@ public:
         }
     }
 
-    void forwardWinograd(const Mat& src, const Mat* skip, Mat& dst, std::vector<Mat>& internals)
+    // Winograd F(4x4, 3x3), a band of tile rows per job: the band's padded input rows (in m phases),
+    // its column chunks transformed, multiplied and transformed back into the band's output rows,
+    // and those written into the output planes (plus the residual). Only a band's rows exist
+    // beside the input and output, per thread: no padded copy of the whole input, no second
+    // output.
+    void forwardWinograd(const Mat& src, const Mat* skip, Mat& dst)
     {
         const int H = src.size[2], W = src.size[3], m = fast_convolution::kWinogradM, N = m + 2;
         const WinogradGeometry g = winogradGeometry(H, W);
-        float* padded = internals[0].ptr<float>();
-        float* outRows = internals[1].ptr<float>();
-        const int rowChunks = (g.tileRows + g.rowsPerChunk - 1) / g.rowsPerChunk, colChunks = g.tilesPerRow / g.tileCols;
-        const int chunks = rowChunks * colChunks;
+        // A band is a few chunk rows where there are enough for every thread to have several
+        // bands: each band pads two input rows that the band above pads too.
+        const int chunkRows = (g.tileRows + g.rowsPerChunk - 1) / g.rowsPerChunk, colChunks = g.tilesPerRow / g.tileCols;
+        const int bandTileRows = g.rowsPerChunk * std::max(1, std::min(4, chunkRows / (4 * std::max(1, getNumThreads()))));
+        const int bands = (g.tileRows + bandTileRows - 1) / bandTileRows;
+        const size_t bandPlane = size_t(m * bandTileRows + 2) * g.rowLen, outBandPlane = size_t(m * bandTileRows) * g.outRowLen;
         for (int n = 0; n < src.size[0]; n++)
         {
             const float* in = src.ptr<float>(n);
-            // Padded planes (one zero row and column before, the rest after), in m phases: phase r
-            // of padded row y + 1 holds input columns m k + r - 1.
-            parallel_for_(Range(0, cin), [&](const Range& r) {
-                for (int c = r.start; c < r.end; c++)
-                {
-                    float* plane = padded + size_t(c) * g.planeStride;
-                    const float* s = in + size_t(c) * H * W;
-                    std::fill(plane, plane + g.rowLen, 0.f);
-                    std::fill(plane + size_t(H + 1) * g.rowLen, plane + g.planeStride, 0.f);
-                    for (int y = 0; y < H; y++)
-                    {
-                        float* row = plane + size_t(y + 1) * g.rowLen;
-                        const float* sr = s + size_t(y) * W;
-                        std::fill(row, row + g.rowLen, 0.f);
-                        for (int ph = 0; ph < m; ph++)
-                        {
-                            float* dp = row + size_t(ph) * g.phaseOffset;
-                            for (int k = ph == 0 ? 1 : 0, x = m * k + ph - 1; x < W; k++, x += m)
-                                dp[k] = sr[x];
-                        }
-                    }
-                }
-            });
-            parallel_for_(Range(0, chunks), [&](const Range& r) {
-                // Transformed input and products of one chunk, per thread (kept between calls).
-                static thread_local std::vector<float> buf;
-                for (int k = r.start; k < r.end; k++)
-                {
-                    fast_convolution::WinogradChunk w;
-                    w.padded = padded;
-                    w.planeStride = g.planeStride;
-                    w.rowLen = g.rowLen;
-                    w.phaseOffset = g.phaseOffset;
-                    w.cin = cin;
-                    w.cout = cout;
-                    w.ty0 = (k / colChunks) * g.rowsPerChunk;
-                    w.rows = std::min(g.rowsPerChunk, g.tileRows - w.ty0);
-                    w.tx0 = (k % colChunks) * g.tileCols;
-                    w.tileCols = g.tileCols;
-                    w.positions = g.positions;
-                    const size_t need = size_t(N * N) * (cin + cout) * g.positions;
-                    if (buf.size() < need)
-                        buf.assign(need, 0.f);
-                    w.V = buf.data();
-                    w.products = buf.data() + size_t(N * N) * cin * g.positions;
-                    w.bias = bias.data();
-                    w.activation = activation;
-                    w.out = outRows;
-                    w.outPlaneStride = g.outPlaneStride;
-                    w.outRowLen = g.outRowLen;
-                    w.outPhaseOffset = g.outPhaseOffset;
-                    // Positions past this chunk's tiles are never read back, but stay zero so
-                    // that the GEMMs never meet stale denormals or NaNs.
-                    const size_t used = size_t(w.rows) * g.tileCols;
-                    for (size_t i = 0; i < size_t(N * N) * cin; i++)
-                        std::fill(w.V + i * g.positions + used, w.V + (i + 1) * g.positions, 0.f);
-                    kernel.winogradInput(w);
-                    fast_convolution::Problem p = problem();
-                    p.bias = zeros.data();
-                    p.activation = fast_convolution::ACT_NONE;
-                    p.planeStride = p.outStride = g.positions;
-                    for (int xi = 0; xi < N * N; xi++)
-                    {
-                        p.input = w.V + size_t(xi) * cin * g.positions;
-                        p.weights = wgWeights.data() + size_t(xi) * blocks * cin * kernel.mr;
-                        p.output = w.products + size_t(xi) * cout * g.positions;
-                        kernel.run1(p, 0, int(g.positions / kernel.tileSize));
-                    }
-                    kernel.winogradOutput(w);
-                }
-            }, chunks);
-            // Output phases back into H x W planes (plus the residual).
             float* out = dst.ptr<float>(n);
             const float* res = skip ? skip->ptr<float>(n) : nullptr;
-            parallel_for_(Range(0, cout), [&](const Range& r) {
-                for (int o = r.start; o < r.end; o++)
-                    for (int y = 0; y < H; y++)
-                    {
-                        const float* e = outRows + size_t(o) * g.outPlaneStride + size_t(y) * g.outRowLen;
-                        float* d = out + (size_t(o) * H + y) * W;
-                        for (int ph = 0; ph < m; ph++)
+            parallel_for_(Range(0, bands), [&](const Range& r) {
+                // Transformed input, products, the band's padded input and output rows, per
+                // thread (kept between calls).
+                static thread_local std::vector<float> buf;
+                const size_t transformed = size_t(N * N) * (cin + cout) * g.positions;
+                const size_t need = transformed + size_t(cin) * bandPlane + size_t(cout) * outBandPlane;
+                if (buf.size() < need)
+                    buf.assign(need, 0.f);
+                float* padded = buf.data() + transformed;
+                float* outRows = padded + size_t(cin) * bandPlane;
+                for (int band = r.start; band < r.end; band++)
+                {
+                    const int ty0 = band * bandTileRows, rows = std::min(bandTileRows, g.tileRows - ty0), y0 = m * ty0;
+                    // Padded row k of the band holds image row y0 + k - 1 (zeros above and below the
+                    // image); phase ph of a row holds image columns m j + ph - 1.
+                    for (int c = 0; c < cin; c++)
+                        for (int k = 0; k < m * rows + 2; k++)
                         {
-                            const float* sp = e + size_t(ph) * g.outPhaseOffset;
-                            for (int k = 0, x = ph; x < W; k++, x += m)
-                                d[x] = sp[k];
+                            float* row = padded + size_t(c) * bandPlane + size_t(k) * g.rowLen;
+                            std::fill(row, row + g.rowLen, 0.f);
+                            const int y = y0 + k - 1;
+                            if (y < 0 || y >= H)
+                                continue;
+                            const float* sr = in + (size_t(c) * H + y) * W;
+                            for (int ph = 0; ph < m; ph++)
+                            {
+                                float* dp = row + size_t(ph) * g.phaseOffset;
+                                for (int j = ph == 0 ? 1 : 0, x = m * j + ph - 1; x < W; j++, x += m)
+                                    dp[j] = sr[x];
+                            }
                         }
-                        if (res)
+                    for (int cr = 0; cr < rows; cr += g.rowsPerChunk)
+                        for (int chunk = 0; chunk < colChunks; chunk++)
+                            winogradChunk(g, padded, bandPlane, cr, std::min(g.rowsPerChunk, rows - cr), chunk * g.tileCols,
+                                          outRows, outBandPlane, buf.data());
+                    // The band's output rows, from their m phases, into the output planes.
+                    for (int o = 0; o < cout; o++)
+                        for (int y = y0; y < std::min(H, y0 + m * rows); y++)
                         {
-                            const float* s = res + (size_t(o) * H + y) * W;
-                            for (int x = 0; x < W; x++)
-                                d[x] += s[x];
+                            const float* e = outRows + size_t(o) * outBandPlane + size_t(y - y0) * g.outRowLen;
+                            float* d = out + (size_t(o) * H + y) * W;
+                            for (int ph = 0; ph < m; ph++)
+                            {
+                                const float* sp = e + size_t(ph) * g.outPhaseOffset;
+                                for (int j = 0, x = ph; x < W; j++, x += m)
+                                    d[x] = sp[j];
+                            }
+                            if (res)
+                            {
+                                const float* s = res + (size_t(o) * H + y) * W;
+                                for (int x = 0; x < W; x++)
+                                    d[x] += s[x];
+                            }
                         }
-                    }
-            });
+                }
+            }, bands);
         }
     }
 
@@ -651,14 +608,7 @@ public:
 
     fast_convolution::Problem problem() const
     {
-        fast_convolution::Problem p;
-        std::memset(&p, 0, sizeof(p));
-        p.cin = cin;
-        p.weights = packed.data();
-        p.bias = bias.data();
-        p.cout = cout;
-        p.activation = activation;
-        return p;
+        return fast_convolution::directProblem(cin, packed.data(), bias.data(), cout, activation);
     }
 
     // The taps of a stride-1 3x3 convolution with dilation d on padded rows of paddedWidth: one
@@ -707,9 +657,9 @@ private:
     {
         int tileRows, tilesPerRow;       // tiles per row rounded up to whole vectors or kernel tiles
         int rowsPerChunk, tileCols;      // a chunk: tile rows x tile columns
-        size_t rowLen, phaseOffset, planeStride;      // padded input
+        size_t rowLen, phaseOffset;                   // padded input rows
         size_t positions;                             // per channel in a chunk, whole kernel tiles
-        size_t outRowLen, outPhaseOffset, outPlaneStride;
+        size_t outRowLen, outPhaseOffset;             // output rows
     };
 
     struct Stride2Geometry
@@ -740,7 +690,6 @@ private:
         g.tilesPerRow = int(roundUp(size_t(tw), size_t(tw > kernel.tileSize ? kernel.tileSize : kernel.vec)));
         g.phaseOffset = roundUp(size_t(g.tilesPerRow) + 1, 16);  // loads reach P_r[tilesPerRow]
         g.rowLen = size_t(m) * g.phaseOffset;
-        g.planeStride = size_t(m * g.tileRows + 2) * g.rowLen;
         // One kernel tile of positions (48 on AVX-512) a chunk where the row allows, else whole
         // rows up to about that.
         const int target = kernel.tileSize;
@@ -749,8 +698,54 @@ private:
         g.positions = roundUp(size_t(g.rowsPerChunk) * g.tileCols, size_t(kernel.tileSize));
         g.outPhaseOffset = size_t(g.tilesPerRow);
         g.outRowLen = size_t(m) * g.tilesPerRow;
-        g.outPlaneStride = size_t(m * g.tileRows) * g.outRowLen;
         return g;
+    }
+
+    // One chunk of a band: tile rows [ty0, ty0 + rows) x columns [tx0, tx0 + tileCols) of the
+    // band's padded rows transformed (V), the N^2 GEMMs (products), transformed back into the
+    // band's output rows. @p scratch holds V, then the products.
+    void winogradChunk(const WinogradGeometry& g, const float* padded, size_t planeStride, int ty0, int rows, int tx0,
+                       float* outRows, size_t outPlaneStride, float* scratch) const
+    {
+        const int N = fast_convolution::kWinogradM + 2;
+        fast_convolution::WinogradChunk w;
+        w.padded = padded;
+        w.planeStride = planeStride;
+        w.rowLen = g.rowLen;
+        w.phaseOffset = g.phaseOffset;
+        w.cin = cin;
+        w.cout = cout;
+        w.ty0 = ty0;
+        w.rows = rows;
+        w.tx0 = tx0;
+        w.tileCols = g.tileCols;
+        w.positions = g.positions;
+        w.V = scratch;
+        w.products = scratch + size_t(N * N) * cin * g.positions;
+        w.bias = bias.data();
+        w.activation = activation;
+        w.out = outRows;
+        w.outPlaneStride = outPlaneStride;
+        w.outRowLen = g.outRowLen;
+        w.outPhaseOffset = g.outPhaseOffset;
+        // Positions past this chunk's tiles are never read back, but stay zero so that the GEMMs
+        // never meet stale denormals or NaNs.
+        const size_t used = size_t(w.rows) * g.tileCols;
+        for (size_t i = 0; i < size_t(N * N) * cin; i++)
+            std::fill(w.V + i * g.positions + used, w.V + (i + 1) * g.positions, 0.f);
+        kernel.winogradInput(w);
+        fast_convolution::Problem p = problem();
+        p.bias = zeros.data();
+        p.activation = fast_convolution::ACT_NONE;
+        p.planeStride = p.outStride = g.positions;
+        for (int xi = 0; xi < N * N; xi++)
+        {
+            p.input = w.V + size_t(xi) * cin * g.positions;
+            p.weights = wgWeights.data() + size_t(xi) * blocks * cin * kernel.mr;
+            p.output = w.products + size_t(xi) * cout * g.positions;
+            kernel.run1(p, 0, int(g.positions / kernel.tileSize));
+        }
+        kernel.winogradOutput(w);
     }
 
     Geometry geometry(int H, int W, int tileSize) const { return paddedGeometry(H, W, dilation, tileSize); }
@@ -768,7 +763,7 @@ private:
     }
 
     bool configured = false, hasRun = false;
-    fast_convolution::Kernel kernel = {"none", 0, 0, nullptr, nullptr, 0, nullptr, nullptr};
+    fast_convolution::Kernel kernel = {"none", 0, 0, nullptr, nullptr, 0, nullptr, nullptr, nullptr};
     int dilation = 1, stride = 1, activation = 0, cin = 0, cout = 0, blocks = 0, taps = 9;
     bool winograd = false, residual = false;
     std::vector<float> packed, bias, wgWeights, zeros;
@@ -804,6 +799,14 @@ int configureFastConvolutions(dnn::Net& net, const FastConvolutionSettings& sett
     for (const std::string& layerName : net.getLayerNames())
     {
         const Ptr<dnn::Layer> layer = net.getLayer(net.getLayerId(layerName));
+        if (layer->type == kInvertedResidualOp && !settings.kernel)
+            CV_Error(Error::StsBadArg, "mlsd: the network has inverted-residual layers ('" + layerName +
+                                       "'), but the settings name no kernel for them");
+        if (configureInvertedResidualLayer(*layer, settings))
+        {
+            count++;
+            continue;
+        }
         if (layer->type != kFastConvolutionOp)
             continue;
         FastConvolutionLayer* fast = dynamic_cast<FastConvolutionLayer*>(layer.get());
@@ -821,7 +824,7 @@ int configureFastConvolutions(dnn::Net& net, const FastConvolutionSettings& sett
 
 bool isFastConvolutionLayer(const dnn::Layer& layer)
 {
-    return layer.type == kFastConvolutionOp;
+    return layer.type == kFastConvolutionOp || layer.type == kInvertedResidualOp;
 }
 
 }}} // namespace cv::mlsd::detail

@@ -64,11 +64,17 @@ void runTiles(const Problem& p, int tileBegin, int tileEnd)
 void run3(const Problem& p, int tileBegin, int tileEnd) { runTiles<9>(p, tileBegin, tileEnd); }
 void run1(const Problem& p, int tileBegin, int tileEnd) { runTiles<1>(p, tileBegin, tileEnd); }
 
+void depthwise(const DepthwiseRow& r)
+{
+    for (int x = 0; x < r.outWidth; x++)
+        r.out[x] = depthwiseAt(r, x);
+}
+
 } // namespace
 
 Kernel scalarKernel()
 {
-    return Kernel{"scalar", 1, kTile, run3, run1, 1, nullptr, nullptr};
+    return Kernel{"scalar", 1, kTile, run3, run1, 1, nullptr, nullptr, depthwise};
 }
 
 }}}} // namespace cv::mlsd::detail::fast_convolution
