@@ -135,18 +135,6 @@ inline double levelAt(const GraySampler& g, const Frame& f, double t, double o)
     return g.at(f.px(t, o), f.py(t, o));
 }
 
-// The derivatives across (along n) and along (u) the segment at (t, o), each smoothed across the
-// other direction (3x3 Sobel weights, steps of h px, in the segment's frame).
-void gradientAt(const GraySampler& g, const Frame& f, double t, double o, double h, double& across, double& along)
-{
-    double v[3][3];
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            v[i][j] = (i == 1 && j == 1) ? 0.0 : levelAt(g, f, t + (i - 1) * h, o + (j - 1) * h);
-    across = (v[0][2] - v[0][0] + 2 * (v[1][2] - v[1][0]) + v[2][2] - v[2][0]) / 8;
-    along = (v[2][0] - v[0][0] + 2 * (v[2][1] - v[0][1]) + v[2][2] - v[0][2]) / 8;
-}
-
 // Sub-pixel position of a peak at index j of |d| (parabola through j - 1, j, j + 1).
 double peakOffset(const double* d, int j)
 {
@@ -249,13 +237,24 @@ float logNfaOf(const GraySampler& g, const Frame& f, const Settings& s)
     for (int i = 0; i < n; i++)
     {
         const double t = (i + 0.5) * step;
+        // Per row the derivatives across (along n) and along (u) the segment, each smoothed
+        // across the other direction (3x3 Sobel weights, steps of one unit, in the segment's
+        // frame). The rows' neighbourhoods overlap: the levels at t - unit, t, t + unit on the
+        // kRows + 2 offsets across are read once.
+        double v[3][kRows + 2];
+        for (int a = 0; a < 3; a++)
+            for (int k = 0; k < kRows + 2; k++)
+                v[a][k] = levelAt(g, f, t + (a - 1) * s.unit, (k - kRows / 2 - 1) * s.unit);
         for (int row = 0; row < kRows; row++)
         {
             const double o = (row - kRows / 2) * s.unit;
             if (!g.inside(f.px(t, o), f.py(t, o)))
                 continue;
-            double across, along;
-            gradientAt(g, f, t, o, s.unit, across, along);
+            const double* l = v[0] + row;  // v[a][row + b]: offset (b - 1) units from this row's
+            const double* c = v[1] + row;
+            const double* r = v[2] + row;
+            const double across = (l[2] - l[0] + 2 * (c[2] - c[0]) + r[2] - r[0]) / 8;
+            const double along = (r[0] - l[0] + 2 * (r[1] - l[1]) + r[2] - l[2]) / 8;
             valid[row]++;
             aligned[row] += std::abs(across) >= kMinGradient && std::abs(along) <= std::abs(across) * s.tanTolerance;
         }
