@@ -244,7 +244,9 @@ public:
             this module's own cv::dnn layer instead of cv::dnn's convolution (default true;
             doc/performance.md has the speed-ups measured): vector kernels in OpenCV's universal
             intrinsics, built for the baseline and dispatched at run time (x86-64: SSE4_1, AVX2,
-            AVX512_SKX; aarch64: NEON), with Winograd F(4x4, 3x3) where it pays. It is used only
+            AVX512_SKX; aarch64: NEON), with Winograd F(4x4, 3x3) where it pays, and the
+            encoder's MobileNetV2 blocks (1x1, depthwise 3x3, 1x1) each run as one layer, so that
+            their expanded tensors never exist whole (except with PRECISION_BF16). It is used only
             with the OpenCV backend on the CPU target and where a vector kernel exists; elsewhere
             the stock layers run whatever this says. The maps agree with cv::dnn's to ~1e-5 of
             their range, the segments to 0.01 px (see doc/performance.md). Changing it (or
