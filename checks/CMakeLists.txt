@@ -77,9 +77,9 @@ if(TARGET mlsd_eval)
   # mlsd_eval --repeatability: its line and ranges on 3 images, exact figures under --identity.
   mlsd_add_check(Mlsd_Eval.repeatability_line_and_identity eval repeatability_check $<TARGET_FILE:mlsd_eval>
                  ${models} ${data})
-  # Params::precision = PRECISION_INT16 and PRECISION_BF16: sAP10 within 0.5 of FP32 on the same
-  # set, both printed (skipped where the CPU lacks the precision).
-  foreach(precision int16 bf16)
+  # Params::precision = PRECISION_INT16, PRECISION_BF16 and PRECISION_INT8: sAP10 within 0.5 of
+  # FP32 on the same set, both printed (skipped where the CPU lacks the precision).
+  foreach(precision int16 bf16 int8)
     foreach(key 320x320_tiny 320x320_large 512x512_tiny 512x512_large)
       mlsd_add_check(Mlsd_Eval.${precision}_sap_within_half_a_point_of_fp32_${key} eval precision_check $<TARGET_FILE:mlsd_eval>
                      ${models} ${data} ${key} ${precision})

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# A reduced Params::precision (int16: PRECISION_INT16, bf16: PRECISION_BF16) against FP32 on the
-# development set (shared wireframe49), evaluation preset: prints both rows of sAP5/10/15 and
-# fails unless sAP10 is within 0.5 points. Exits 77 (CTest's skip) where this build or CPU lacks
-# that precision (INT16: AVX-512 VNNI; BF16: AMX-BF16).
-#   precision_check.sh MLSD_EVAL MODELS_DIR DATA_DIR MODEL_KEY [int16|bf16]
+# A reduced Params::precision (int16: PRECISION_INT16, bf16: PRECISION_BF16, int8: PRECISION_INT8)
+# against FP32 on the development set (shared wireframe49), evaluation preset: prints both rows
+# of sAP5/10/15 and fails unless sAP10 is within 0.5 points. Exits 77 (CTest's skip) where this build or CPU lacks
+# that precision (INT16 and INT8: AVX-512 VNNI; BF16: AMX-BF16).
+#   precision_check.sh MLSD_EVAL MODELS_DIR DATA_DIR MODEL_KEY [int16|bf16|int8]
 set -u
 cli=$1; models=${MLSD_MODELS_DIR:-$2}; data=${MLSD_TEST_DATA_PATH:-$3}; key=$4; precision=${5:-int16}
 . "$(dirname "$0")/lib.sh"; require_data "$models/mlsd_$key.onnx" "$data/wireframe49/valid.json"

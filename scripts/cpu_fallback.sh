@@ -3,7 +3,7 @@
 # the refusals and fallbacks that CPUs without them take run on whatever CPU this is (CI's has
 # AVX-512, VNNI and, on some machines, AMX; most users' have less):
 #   avx2      OpenCV's dispatch limited to AVX2 (OPENCV_CPU_DISABLE, with OpenCV 4's hyphenated
-#             names), AMX hidden (OPENCV_MLSD_CPU_DISABLE=AMX): INT16 and BF16 refused
+#             names), AMX hidden (OPENCV_MLSD_CPU_DISABLE=AMX): INT16, INT8 and BF16 refused
 #   baseline  dispatch limited to the baseline build (SSE2 on x86-64), AMX hidden
 # In each: the GoogleTests whose cases or results depend on the kernels and precisions (layers,
 # parity, determinism, concurrency, hostile images, the refusal of a precision that cannot run),
@@ -35,7 +35,7 @@ for limit in avx2 baseline; do
   "$build/modules/mlsd/test/opencv_test_mlsd" --gtest_filter="$tests" 2>&1 | grep -v "Trying to disable unavailable CPU feature" ||
     { echo "cpu_fallback: $limit: GoogleTests FAILED"; status=1; }
   for key in 320x320_tiny 320x320_large 512x512_tiny 512x512_large; do
-    for precision in int16 bf16; do
+    for precision in int16 bf16 int8; do
       rc=0; "$repo/checks/run.sh" precision_check "$build/apps/mlsd_eval" "$models" "$data" "$key" "$precision" >"$build/fallback.log" 2>&1 || rc=$?
       echo "cpu_fallback: $limit: $precision $key: $(tail -1 "$build/fallback.log") (exit $rc)"
       # Here the reduced precisions cannot run: the check must skip (77), saying what is missing.

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Side-by-side speed: our detect() against ONNX Runtime running the unmodified official ONNX at
 # the same thread count, with classical LSD and FLD on the same image, in one run; a row per model
-# and precision (Params::precision: fp32, int16 where the CPU has AVX-512 VNNI, bf16 where it has
-# AMX-BF16), ORT in FP32.
+# and precision (Params::precision: fp32, int16 and int8 where the CPU has AVX-512 VNNI, bf16
+# where it has AMX-BF16), ORT in FP32.
 #   scripts/speed_compare.sh [THREADS] [RUNS] [IMAGE]      (after scripts/setup.sh)
 #   scripts/speed_compare.sh 2 15; scripts/speed_compare.sh 1 9   (doc/performance.md's two tables)
 #   scripts/speed_compare.sh --versions [THREADS] [RUNS] [IMAGE]
@@ -69,7 +69,7 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 MLSD_MODELS_DIR=$models "$build/tools/mlsd_speed" --threads "$threads" --runs "$runs" --image "$image" \
   --dump-dir "$tmp" >"$tmp/ours.txt"
 # The reduced precisions (Params::precision), where this CPU has them: the same records again.
-for precision in int16 bf16; do
+for precision in int16 bf16 int8; do
   if ! MLSD_MODELS_DIR=$models "$build/tools/mlsd_speed" --threads "$threads" --runs "$runs" --image "$image" \
     --precision $precision --extras 0 >>"$tmp/ours.txt" 2>"$tmp/$precision.err"; then
     echo "speed_compare: no $precision rows: $(cat "$tmp/$precision.err")" >&2

@@ -2,7 +2,7 @@
 // modules/mlsd/perf, besides). Every time is a median over --runs after 3 warm-ups, and what is
 // compared is timed alternately in one loop, so that a noisy machine moves both alike.
 //   mlsd_speed [--what compare] --threads T --runs N --image IMG --dump-dir DIR [--profile K]
-//              [--per-layer 1] [--precision fp32|int16|bf16] [--extras 0]
+//              [--per-layer 1] [--precision fp32|int16|bf16|int8] [--extras 0]
 //     The C++ half of scripts/speed_compare.sh. For each released model: detect() and its parts,
 //     the network as detect() runs it against cv::dnn's own layers, its FLOPs, the costliest
 //     layers (cv::dnn::Net::getPerfProfile), and the official NHWC input blob written for ONNX
@@ -226,7 +226,7 @@ const char* kKeys =
     "{dump-dir  |         | compare: write the official NHWC input blobs here, for ONNX Runtime }"
     "{profile   | 5       | compare: how many of the costliest layers to list per model }"
     "{per-layer | 0       | compare: 1 adds a record per fast convolution layer }"
-    "{precision | fp32    | compare: fp32, int16 or bf16 (Params::precision) }"
+    "{precision | fp32    | compare: fp32, int16, bf16 or int8 (Params::precision) }"
     "{extras    | 1       | compare: 0 leaves out the aspect-ratio, LSD and FLD records }";
 
 const char* kAbout = "mlsd_speed: timings of detect() and its parts, as records for the scripts that make doc/performance.md's tables.";

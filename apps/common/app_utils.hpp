@@ -28,22 +28,23 @@ inline void quietOpenCV(int threads)
 }
 
 //! What --precision takes: LineSegmentDetector::Precision by the names the tools give them.
-const char* const kPrecisionNames[] = {"fp32", "int16", "bf16"};
+const char* const kPrecisionNames[] = {"fp32", "int16", "bf16", "int8"};
+const int kPrecisionCount = int(sizeof(kPrecisionNames) / sizeof(kPrecisionNames[0]));
 
 //! Params::precision for --precision @p name, or exit 2 with a one-line message.
 inline int precisionNamed(const std::string& name)
 {
-    for (int i = 0; i < 3; i++)
+    for (int i = 0; i < kPrecisionCount; i++)
         if (name == kPrecisionNames[i])
             return i;
-    die("unknown precision '" + name + "' (known: fp32, int16, bf16)", 2);
+    die("unknown precision '" + name + "' (known: fp32, int16, bf16, int8)", 2);
     return 0;
 }
 
 //! The --precision name of Params::precision @p precision.
 inline const char* precisionName(int precision)
 {
-    return precision >= 0 && precision < 3 ? kPrecisionNames[precision] : "unknown";
+    return precision >= 0 && precision < kPrecisionCount ? kPrecisionNames[precision] : "unknown";
 }
 
 //! The image at @p path as BGR, or exit with a one-line message.

@@ -4,7 +4,7 @@
 //   mlsd_detect --model M.onnx [--input IMG] [--output out.png] [--json out.json] [--line-map map.png]
 //               [--squares] [--top-squares N] [--preset official|controlnet] [--score 0.1] [--length-map 10]
 //               [--topk 200] [--no-clip] [--size S] [--aspect] [--repeat N] [--threads T] [--kernel K]
-//               [--precision fp32|int16|bf16]
+//               [--precision fp32|int16|bf16|int8]
 //   mlsd_detect --model M.onnx --input DIR --output DIR [--jobs N] [--shard i/n]
 //               [--json-lines out.jsonl] [--line-map] [--no-draw] [--squares] ...
 //
@@ -57,7 +57,7 @@ std::string keys()
         "{aspect       | false | run at the image's aspect ratio (longer side kept) instead of stretching }"
         "{repeat       | 0     | time N detect() calls after 3 warm-ups; prints 'median_ms: <v>' last }"
         "{threads      | -1    | cv::setNumThreads(T) before detecting (folder mode with --jobs > 1: default 1) }"
-        "{precision    | fp32  | fp32, int16 or bf16 (Params::precision: int16 the 3x3 convolutions on 16-bit integers, needs AVX-512 VNNI; bf16 the 3x3 and the wider 1x1 ones on AMX tiles, each value as two bfloat16, needs AMX-BF16; both lossy, doc/performance.md has their speed and accuracy) }"
+        "{precision    | fp32  | fp32, int16, bf16 or int8 (Params::precision: int16 (int8) the 3x3 convolutions on 16-bit (8-bit) integers, needs AVX-512 VNNI; bf16 the 3x3 and the wider 1x1 ones on AMX tiles, each value as two bfloat16, needs AMX-BF16; all lossy, doc/performance.md has their speed and accuracy) }"
         "{kernel       |       | the fast convolution's kernel (Params::fastConvolutionKernel): auto (default), stock (cv::dnn's own layers), or one this build and CPU have:" + kernels + " }"
         "{jobs         | 1     | folder mode: N detectors on N threads }"
         "{shard        | 0/1   | folder mode: only every n-th image from the i-th (i/n, 0 <= i < n), for splitting a dataset across machines }"

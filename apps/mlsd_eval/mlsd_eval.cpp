@@ -63,7 +63,7 @@ const char* kKeys =
     "{refine          | false   | average end points over the centre's 3x3 neighbours (Params::refineEndpoints) }"
     "{aspect          | false   | run at the image's aspect ratio (Params::keepAspectRatio) }"
     "{size            | 0       | run the network at S x S instead of the model's size (Params::inputSize) }"
-    "{precision       | fp32    | fp32, int16 or bf16 (Params::precision) }"
+    "{precision       | fp32    | fp32, int16, bf16 or int8 (Params::precision) }"
     "{predictions     |         | evaluate saved predictions: an array of objects with filename, lines and scores }"
     "{method          |         | lsd: cv::createLineSegmentDetector (ranked by NFA, LSD_REFINE_ADV); fld: cv::ximgproc::createFastLineDetector (ranked by length) }"
     "{predictions-out |         | save the predictions evaluated, in the --predictions form }";

@@ -3,8 +3,9 @@ set(the_description "M-LSD: deep line segment detection through cv::dnn")
 # The fast convolution's vector kernels (src/layers/fast_convolution.simd.hpp) are built for the
 # baseline and once per dispatched instruction set, and picked at run time
 # (src/layers/fast_convolution_kernels.cpp): ocv_add_dispatched_file inside an OpenCV tree,
-# cmake/mlsd_dispatch.cmake standalone. The INT16 kernel (fast_convolution_int16.simd.hpp) needs
-# VNNI: its one build is AVX512_ICL (inside an OpenCV tree, where OpenCV's CPU_DISPATCH has it).
+# cmake/mlsd_dispatch.cmake standalone. The integer kernels, INT16 and INT8
+# (fast_convolution_integer.simd.hpp), need VNNI: their one build is AVX512_ICL (inside an
+# OpenCV tree, where OpenCV's CPU_DISPATCH has it).
 # The BF16 kernel (fast_convolution_bf16.simd.hpp) runs on AMX tiles, which no dispatch mode
 # names: its one build is AVX512_SKX, and the dispatcher checks the CPU for AMX itself. Its tile
 # instructions are inline assembly: built only where the assembler knows them (MLSD_HAVE_AMX_ASM).
@@ -27,7 +28,7 @@ if(COMMAND ocv_define_module)
     ocv_module_disable(mlsd)
   endif()
   ocv_add_dispatched_file(layers/fast_convolution ${mlsd_dispatch_modes})
-  ocv_add_dispatched_file(layers/fast_convolution_int16 AVX512_ICL)
+  ocv_add_dispatched_file(layers/fast_convolution_integer AVX512_ICL)
   ocv_add_dispatched_file(layers/fast_convolution_bf16 AVX512_SKX)
   ocv_add_dispatched_file(area_resize ${mlsd_area_resize_modes})
   ocv_add_module(mlsd opencv_core opencv_imgproc opencv_dnn OPTIONAL opencv_imgcodecs WRAP python)
@@ -59,7 +60,7 @@ add_library(mlsd::mlsd ALIAS mlsd)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/mlsd_dispatch.cmake)
 mlsd_add_dispatched_file(mlsd layers/fast_convolution
   DISPATCHER src/layers/fast_convolution_kernels.cpp MODES ${mlsd_dispatch_modes})
-mlsd_add_dispatched_file(mlsd layers/fast_convolution_int16
+mlsd_add_dispatched_file(mlsd layers/fast_convolution_integer
   DISPATCHER src/layers/fast_convolution_kernels.cpp MODES AVX512_ICL)
 mlsd_add_dispatched_file(mlsd layers/fast_convolution_bf16
   DISPATCHER src/layers/fast_convolution_kernels.cpp MODES AVX512_SKX)

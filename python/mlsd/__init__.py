@@ -33,6 +33,7 @@ LineSegmentDetector_Params = LineSegmentDetector.Params
 LineSegmentDetector_PRECISION_FP32 = LineSegmentDetector.PRECISION_FP32
 LineSegmentDetector_PRECISION_INT16 = LineSegmentDetector.PRECISION_INT16
 LineSegmentDetector_PRECISION_BF16 = LineSegmentDetector.PRECISION_BF16
+LineSegmentDetector_PRECISION_INT8 = LineSegmentDetector.PRECISION_INT8
 
 __all__ = [
     "ControlNetAnnotator",
@@ -40,6 +41,7 @@ __all__ = [
     "LineSegmentDetector_PRECISION_FP32",
     "LineSegmentDetector_PRECISION_INT16",
     "LineSegmentDetector_PRECISION_BF16",
+    "LineSegmentDetector_PRECISION_INT8",
     "LineSegmentDetector_Params",
     "SquareParams",
     "controlNetInputSize",

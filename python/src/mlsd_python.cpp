@@ -289,6 +289,7 @@ detector for parallel throughput (cv2.setNumThreads sets cv::dnn's threads per c
     detector.attr("PRECISION_FP32") = int(Detector::PRECISION_FP32);
     detector.attr("PRECISION_INT16") = int(Detector::PRECISION_INT16);
     detector.attr("PRECISION_BF16") = int(Detector::PRECISION_BF16);
+    detector.attr("PRECISION_INT8") = int(Detector::PRECISION_INT8);
 
     py::class_<Params> params(detector, "Params", R"doc(
 Detection settings (cv::mlsd::LineSegmentDetector::Params): the same fields, same units and
@@ -317,7 +318,7 @@ values are refused with mlsd.error when the detector is created or setParams() i
         .def_readwrite("fastConvolution", &Params::fastConvolution, "This module's convolution layer (default True).")
         .def_readwrite("fastConvolutionKernel", &Params::fastConvolutionKernel,
                        "'auto', 'scalar' or a kernel of getFastConvolutionKernels().")
-        .def_readwrite("precision", &Params::precision, "LineSegmentDetector.PRECISION_FP32, PRECISION_INT16 or PRECISION_BF16.")
+        .def_readwrite("precision", &Params::precision, "LineSegmentDetector.PRECISION_FP32, PRECISION_INT16, PRECISION_BF16 or PRECISION_INT8.")
         .def_static("official", &Params::official, "The official M-LSD pipeline's decode, exactly.")
         .def_static("forEvaluation", &Params::forEvaluation, "official() with top-K 1000, score > 0, no length threshold.")
         .def_static("forControlNet", &Params::forControlNet,

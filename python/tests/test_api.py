@@ -40,6 +40,7 @@ def test_params_defaults_and_presets():
     assert mlsd.LineSegmentDetector_Params is mlsd.LineSegmentDetector.Params
     assert mlsd.LineSegmentDetector_PRECISION_INT16 == mlsd.LineSegmentDetector.PRECISION_INT16 == 1
     assert mlsd.LineSegmentDetector_PRECISION_BF16 == mlsd.LineSegmentDetector.PRECISION_BF16 == 2
+    assert mlsd.LineSegmentDetector_PRECISION_INT8 == mlsd.LineSegmentDetector.PRECISION_INT8 == 3
 
 
 def test_error_is_cv2_error():

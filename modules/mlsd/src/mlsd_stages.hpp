@@ -50,8 +50,8 @@ struct CV_EXPORTS FastConvolutionSettings
     //! The kernel, an entry of the build's kernel list (lives as long as the program); null:
     //! cv::dnn's own layers, nothing routed.
     const fast_convolution::Kernel* kernel = nullptr;
-    //! LineSegmentDetector::Precision: PRECISION_INT16 runs the stride-1 3x3 layers on 16-bit
-    //! integers (needs a kernel and int16Available()), PRECISION_BF16 the stride-1 3x3 layers and
+    //! LineSegmentDetector::Precision: PRECISION_INT16 (PRECISION_INT8) runs the stride-1 3x3
+    //! layers on 16-bit (8-bit) integers (needs a kernel and int16Available(), int8Available()), PRECISION_BF16 the stride-1 3x3 layers and
     //! the 1x1 ones fast_convolution::bf16TilesPay() names on AMX tiles (needs a kernel and
     //! bf16Available()); the other layers stay FP32.
     int precision = LineSegmentDetector::PRECISION_FP32;
@@ -67,8 +67,8 @@ struct CV_EXPORTS FastConvolutionSettings
 //! case-insensitive), or none (cv::dnn's own layers) with fastConvolution off, another backend or
 //! target, or "auto" where only the scalar reference runs. Throws cv::Exception: StsNotImplemented
 //! (listing what there is) for a kernel this build or CPU does not have, StsOutOfRange for an
-//! unknown precision, StsNotImplemented for PRECISION_INT16 (PRECISION_BF16) without a kernel
-//! or without int16Available() (bf16Available()).
+//! unknown precision, StsNotImplemented for PRECISION_INT16 (PRECISION_INT8, PRECISION_BF16)
+//! without a kernel or without int16Available() (int8Available(), bf16Available()).
 CV_EXPORTS FastConvolutionSettings fastConvolutionSettingsFor(const LineSegmentDetector::Params& p);
 
 //! Reads, parses, rewrites and imports @p path into a ready cv::dnn::Net. With a kernel in
@@ -105,6 +105,9 @@ CV_EXPORTS std::vector<std::string> fastConvolutionKernels();
 
 //! Whether this build and CPU run PRECISION_INT16 (AVX-512 VNNI).
 CV_EXPORTS bool int16Available();
+
+//! Whether this build and CPU run PRECISION_INT8 (AVX-512 VNNI, as INT16).
+CV_EXPORTS bool int8Available();
 
 //! Whether this build and CPU run PRECISION_BF16 (AMX-BF16, the tile state granted by the OS).
 CV_EXPORTS bool bf16Available();

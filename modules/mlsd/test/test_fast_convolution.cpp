@@ -157,20 +157,21 @@ float finished(const ConvCase& c, float v, float x)
     return c.residual ? v + x : v;
 }
 
-// Case @p c on random input (reaching the clip of a Clip6): cv::dnn's own convolution and the
-// routed layer with the reduced @p precision, for the tests of INT16 and BF16.
+// Case @p c on random input (reaching the clip of a Clip6; never negative with @p nonNegative,
+// as a ReLU's output): cv::dnn's own convolution and the routed layer with the reduced
+// @p precision, for the tests of INT16, INT8 and BF16.
 struct ReducedRun
 {
     onnx::ModelProto stock;
     Mat input, ref, got;
 };
 
-ReducedRun runReduced(const ConvCase& c, int precision)
+ReducedRun runReduced(const ConvCase& c, int precision, bool nonNegative = false)
 {
     ReducedRun r;
     r.input.create(std::vector<int>{1, c.cin, c.h, c.w}, CV_32F);
     const float range = c.activation == "Clip6" ? 30.f : 3.f;
-    randu(r.input, -range, range);
+    randu(r.input, nonNegative ? 0.f : -range, range);
     r.stock = convModel(c);
     r.ref = forward(r.stock, r.input);
     onnx::ModelProto routed = r.stock;
@@ -182,40 +183,48 @@ ReducedRun runReduced(const ConvCase& c, int precision)
     return r;
 }
 
-// PRECISION_INT16 (3x3 layers; the 1x1 ones stay FP32): the layer against the same quantisation
-// worked out here in 64-bit integers (the scales chosen as fast_convolution_layer.cpp documents
-// them), to float rounding; and against cv::dnn's FP32 convolution within what 14-bit data allow.
-TEST_P(Mlsd_FastConvolution, int16_matches_its_quantisation_and_cv_dnn)
+// INT8's clipping point of @p x (all >= 0) with largest value @p hi, as
+// fast_convolution_layer.cpp documents it: the 99.99th percentile of every 16th value of each
+// chunk of 2^16, in 4096 bins over [0, hi], the bin's upper edge.
+double int8ClipPoint(const float* x, size_t total, double hi)
 {
-    const ConvCase c = GetParam();
-    if (c.k != 3)
-        return;
-    if (!cv::mlsd::detail::int16Available())
-        MLSD_SKIP("PRECISION_INT16: this build or CPU has no AVX-512 VNNI");
-    const ReducedRun run = runReduced(c, cv::mlsd::LineSegmentDetector::PRECISION_INT16);
-    ASSERT_FALSE(HasFailure());
-    const Mat &input = run.input, &ref = run.ref, &got = run.got;
-    const onnx::ModelProto& stock = run.stock;
+    const int bins = 4096;
+    const size_t chunk = size_t(1) << 16;
+    std::vector<int64_t> histogram(bins, 0);
+    int64_t sampled = 0;
+    const float toBin = float(bins / hi);
+    for (size_t start = 0; start < total; start += chunk)
+        for (size_t i = start; i < std::min(total, start + chunk); i += 16)
+        {
+            histogram[std::min(bins - 1, std::max(0, int(x[i] * toBin)))]++;
+            sampled++;
+        }
+    const int64_t below = int64_t(std::ceil(0.9999 * double(sampled)));
+    int64_t seen = 0;
+    for (int b = 0; b < bins; b++)
+        if ((seen += histogram[b]) >= below)
+            return hi * (b + 1) / bins;
+    return hi;
+}
 
-    const double maxRef = cv::norm(ref, NORM_INF);
-    const double err = cv::norm(ref, got, NORM_INF);
-    EXPECT_LE(err, 2e-3 * std::max(1.0, maxRef)) << c << ": against cv::dnn's FP32 convolution";
-    std::printf("[ int16 ] %-28s max |int16 - fp32| %.2e of max |fp32| %.2f\n", convCaseName(testing::TestParamInfo<ConvCase>(c, 0)).c_str(),
-                err, maxRef);
-    if (c.h * c.w > 64 * 64)
-        return;  // the emulation below is plain loops: the small cases cover every path
-
-    // The same arithmetic: inputs to +-8191 by their largest magnitude, weights by the larger of
-    // max|w| / 32767 and sum|w| / (INT_MAX / 8191 - n) per output channel, exact integer sums.
-    const int limit = 8191, n = c.cin * 9, H = c.h, W = c.w, d = c.dilation;
-    const std::vector<float> w = initializer(stock, "w"), b = initializer(stock, "b");
+// What the integer layer computes for case @p c on @p input, worked out here in 64-bit integers
+// with the scales chosen as fast_convolution_layer.cpp documents them: inputs to [xLow, xHigh]
+// by their largest magnitude (INT16) or their clipping point (INT8: int8ClipPoint), no zero
+// point, weights to +-wLimit by the larger of max|w| / wLimit and sum|w| / (INT_MAX / xHigh - n)
+// per output channel, exact integer sums.
+Mat integerEmulation(const ConvCase& c, const ReducedRun& run, int xLow, int xHigh, int wLimit)
+{
+    const Mat& input = run.input;
+    const int n = c.cin * 9, H = c.h, W = c.w, d = c.dilation;
+    const std::vector<float> w = initializer(run.stock, "w"), b = initializer(run.stock, "b");
     double lo = 0, hi = 0;
     cv::minMaxIdx(input.reshape(1, 1), &lo, &hi);
-    const float sx = float(std::max(-lo, hi) / limit), inv = 1.f / sx;
+    const double range = xLow == 0 ? int8ClipPoint(input.ptr<float>(), input.total(), hi) : std::max(-lo, hi);
+    const float sx = float(range / xHigh), inv = 1.f / sx;
     std::vector<int> xq(input.total());
     for (size_t i = 0; i < xq.size(); i++)
-        xq[i] = std::max(-limit, std::min(limit, int(std::lrint(input.ptr<float>()[i] * inv))));
-    Mat expected(got.dims, got.size.p, CV_32F);
+        xq[i] = std::max(xLow, std::min(xHigh, int(std::lrint(input.ptr<float>()[i] * inv))));
+    Mat expected(run.got.dims, run.got.size.p, CV_32F);
     for (int o = 0; o < c.cout; o++)
     {
         double top = 0, l1 = 0;
@@ -224,7 +233,7 @@ TEST_P(Mlsd_FastConvolution, int16_matches_its_quantisation_and_cv_dnn)
             top = std::max(top, double(std::abs(w[size_t(o) * n + i])));
             l1 += std::abs(w[size_t(o) * n + i]);
         }
-        const double s = std::max(top / 32767, l1 / (double(INT_MAX / limit) - n));
+        const double s = std::max(top / wLimit, l1 / (double(INT_MAX / xHigh) - n));
         std::vector<int> wq(n);
         for (int i = 0; i < n; i++)
             wq[i] = int(std::lrint(w[size_t(o) * n + i] / s));
@@ -241,13 +250,70 @@ TEST_P(Mlsd_FastConvolution, int16_matches_its_quantisation_and_cv_dnn)
                             if (yy >= 0 && yy < H && xx >= 0 && xx < W)
                                 acc += int64_t(wq[ci * 9 + ky * 3 + kx]) * xq[(size_t(ci) * H + yy) * W + xx];
                         }
-                ASSERT_LT(std::abs(acc), int64_t(INT_MAX)) << "the scales let a sum overflow 32 bits";
+                EXPECT_LT(std::abs(acc), int64_t(INT_MAX)) << "the scales let a sum overflow 32 bits";
                 const float v = float(acc) * scale + b[o];
                 const size_t at = (size_t(o) * H + y) * W + x;
                 expected.ptr<float>()[at] = finished(c, v, c.residual ? input.ptr<float>()[at] : 0.f);
             }
     }
-    EXPECT_LE(cv::norm(expected, got, NORM_INF), 1e-5 * std::max(1.0, maxRef)) << c << ": against its own quantisation";
+    return expected;
+}
+
+// PRECISION_INT16 (3x3 layers; the 1x1 ones stay FP32): the layer against the same quantisation
+// worked out here in 64-bit integers (integerEmulation: 14-bit inputs, 16-bit weights), to float
+// rounding; and against cv::dnn's FP32 convolution within what 14-bit data allow.
+TEST_P(Mlsd_FastConvolution, int16_matches_its_quantisation_and_cv_dnn)
+{
+    const ConvCase c = GetParam();
+    if (c.k != 3)
+        return;
+    if (!cv::mlsd::detail::int16Available())
+        MLSD_SKIP("PRECISION_INT16: this build or CPU has no AVX-512 VNNI");
+    const ReducedRun run = runReduced(c, cv::mlsd::LineSegmentDetector::PRECISION_INT16);
+    ASSERT_FALSE(HasFailure());
+    const double maxRef = cv::norm(run.ref, NORM_INF);
+    const double err = cv::norm(run.ref, run.got, NORM_INF);
+    EXPECT_LE(err, 2e-3 * std::max(1.0, maxRef)) << c << ": against cv::dnn's FP32 convolution";
+    std::printf("[ int16 ] %-28s max |int16 - fp32| %.2e of max |fp32| %.2f\n", convCaseName(testing::TestParamInfo<ConvCase>(c, 0)).c_str(),
+                err, maxRef);
+    if (c.h * c.w > 64 * 64)
+        return;  // the emulation is plain loops: the small cases cover every path
+    const Mat expected = integerEmulation(c, run, -8191, 8191, 32767);
+    EXPECT_LE(cv::norm(expected, run.got, NORM_INF), 1e-5 * std::max(1.0, maxRef)) << c << ": against its own quantisation";
+}
+
+// PRECISION_INT8, on an input that is never negative (as the decoder's, a ReLU's outputs): the
+// layer against the same quantisation worked out in 64-bit integers (integerEmulation: inputs to
+// 0..255 from their clipping point, 8-bit weights), to float rounding, and against cv::dnn's FP32
+// convolution within what 8-bit data allow (relative to the larger of the output's and the
+// input's range: a ReLU6 clips the first, not the quantisation step). On an input with negative values the layer runs
+// INT16 for that pass: bit for bit the INT16 layer's result.
+TEST_P(Mlsd_FastConvolution, int8_matches_its_quantisation_and_cv_dnn)
+{
+    const ConvCase c = GetParam();
+    if (c.k != 3)
+        return;
+    if (!cv::mlsd::detail::int8Available())
+        MLSD_SKIP("PRECISION_INT8: this build or CPU has no AVX-512 VNNI");
+    const ReducedRun run = runReduced(c, cv::mlsd::LineSegmentDetector::PRECISION_INT8, true);
+    ASSERT_FALSE(HasFailure());
+    const double maxRef = cv::norm(run.ref, NORM_INF);
+    const double err = cv::norm(run.ref, run.got, NORM_INF);
+    const double scale = std::max(std::max(1.0, maxRef), cv::norm(run.input, NORM_INF));
+    EXPECT_LE(err, 2.5e-2 * scale) << c << ": against cv::dnn's FP32 convolution";
+    std::printf("[ int8 ] %-28s max |int8 - fp32| %.2e of max |fp32| %.2f\n", convCaseName(testing::TestParamInfo<ConvCase>(c, 0)).c_str(),
+                err, maxRef);
+    if (c.h * c.w > 64 * 64)
+        return;  // the emulation is plain loops: the small cases cover every path
+    const Mat expected = integerEmulation(c, run, 0, 255, 127);
+    EXPECT_LE(cv::norm(expected, run.got, NORM_INF), 1e-5 * std::max(1.0, maxRef)) << c << ": against its own quantisation";
+
+    theRNG().state = 2024;  // both on the same input
+    const ReducedRun signedInt8 = runReduced(c, cv::mlsd::LineSegmentDetector::PRECISION_INT8);
+    theRNG().state = 2024;
+    const ReducedRun signedInt16 = runReduced(c, cv::mlsd::LineSegmentDetector::PRECISION_INT16);
+    ASSERT_FALSE(HasFailure());
+    EXPECT_EQ(cv::norm(signedInt8.got, signedInt16.got, NORM_INF), 0.0) << c << ": a signed input runs INT16";
 }
 
 // bfloat16 as the BF16 kernel rounds (to nearest even), back in a float.

@@ -350,7 +350,7 @@ int errorCode(const std::function<void()>& f)
     return 0;
 }
 
-// Params::precision: an unknown value, or INT16 / BF16 where it cannot run, is refused at create and at
+// Params::precision: an unknown value, or INT16 / BF16 / INT8 where it cannot run, is refused at create and at
 // setParams, and the detector keeps working after a refused setParams.
 TEST(Mlsd_Params, a_precision_that_cannot_run_is_refused)
 {
@@ -373,13 +373,15 @@ TEST(Mlsd_Params, a_precision_that_cannot_run_is_refused)
     const int code3 = errorCode([&] { lsd->setParams(bad); });
     EXPECT_EQ(code3, Error::StsOutOfRange);
     // Each reduced precision runs where this build and CPU have it, and is refused elsewhere.
-    for (int precision : {int(cv::mlsd::LineSegmentDetector::PRECISION_INT16), int(cv::mlsd::LineSegmentDetector::PRECISION_BF16)})
+    for (int precision : {int(cv::mlsd::LineSegmentDetector::PRECISION_INT16), int(cv::mlsd::LineSegmentDetector::PRECISION_BF16),
+                          int(cv::mlsd::LineSegmentDetector::PRECISION_INT8)})
     {
         SCOPED_TRACE("precision " + std::to_string(precision));
         Params reducedParams;
         reducedParams.precision = precision;
-        const bool available = precision == cv::mlsd::LineSegmentDetector::PRECISION_INT16 ? cv::mlsd::detail::int16Available()
-                                                                                           : cv::mlsd::detail::bf16Available();
+        const bool available = precision == cv::mlsd::LineSegmentDetector::PRECISION_INT16  ? cv::mlsd::detail::int16Available()
+                               : precision == cv::mlsd::LineSegmentDetector::PRECISION_INT8 ? cv::mlsd::detail::int8Available()
+                                                                                            : cv::mlsd::detail::bf16Available();
         if (available)
         {
             lsd->setParams(reducedParams);

@@ -8,7 +8,10 @@
 // cv::dnn's own layers ("stock"). "int16" is the best kernel with Params::precision =
 // PRECISION_INT16 (where the CPU has VNNI), "bf16" with PRECISION_BF16 (where it has AMX-BF16):
 // lossy, so held to the reduced modes' own bar, 97% of the segments matched within 1 px each way
-// over all images, and their rates printed.
+// over all images, and their rates printed. "int8" (PRECISION_INT8, VNNI) moves end points by
+// more than 1 px by design (doc/performance.md, "Reduced precision: PRECISION_INT8"): its rates
+// are printed, held only to a floor that catches a broken kernel; what a user sees, sAP and F,
+// is checked by checks/precision_check.sh.
 
 #include "test_precomp.hpp"
 #include "../src/mlsd_stages.hpp"
@@ -18,6 +21,10 @@
 namespace opencv_test { namespace {
 
 const float kEndpointTolerance = 1.0f;  // px, each end point, either order
+
+// PRECISION_INT8's floor, % of the segments matched within 1 px each way: well below what it
+// gives on the released models (doc/performance.md), far above what a broken kernel gives.
+const double kInt8ParityFloor = 50.0;
 
 // Whether @p set holds a segment with both end points within the tolerance of @p s.
 bool hasMatch(const Vec4f& s, const std::vector<Vec4f>& set)
@@ -68,6 +75,8 @@ std::vector<ParityCase> parityCases()
             cases.push_back(ParityCase(key, "int16"));
         if (cv::mlsd::detail::bf16Available())
             cases.push_back(ParityCase(key, "bf16"));
+        if (cv::mlsd::detail::int8Available())
+            cases.push_back(ParityCase(key, "int8"));
     }
     return cases;
 }
@@ -90,9 +99,11 @@ TEST_P(Mlsd_Parity, matches_official_pipeline_on_shared_images)
     p.scoreThreshold = float(decodeNode["score_thr"]);
     p.lengthThreshold = 2.f * float(decodeNode["dist_thr"]);  // map px -> input px
     p.fastConvolution = kernel != "stock";
-    const bool reducedPrecision = kernel == "int16" || kernel == "bf16";
+    const bool reducedPrecision = kernel == "int16" || kernel == "bf16" || kernel == "int8";
     if (reducedPrecision)
-        p.precision = kernel == "int16" ? cv::mlsd::LineSegmentDetector::PRECISION_INT16 : cv::mlsd::LineSegmentDetector::PRECISION_BF16;
+        p.precision = kernel == "int16"  ? cv::mlsd::LineSegmentDetector::PRECISION_INT16
+                      : kernel == "int8" ? cv::mlsd::LineSegmentDetector::PRECISION_INT8
+                                         : cv::mlsd::LineSegmentDetector::PRECISION_BF16;
     else if (p.fastConvolution)
         p.fastConvolutionKernel = kernel;
     Ptr<cv::mlsd::LineSegmentDetector> lsd = cv::mlsd::createLineSegmentDetector(findModel("mlsd_" + key + ".onnx"), p);
@@ -132,8 +143,9 @@ TEST_P(Mlsd_Parity, matches_official_pipeline_on_shared_images)
                 key.c_str(), kernel.c_str(), total, totalMissing, matchedRef, matchedOurs);
     if (reducedPrecision)
     {
-        EXPECT_GE(matchedRef, 97.0) << key << " " << kernel << ": reference segments with a match of ours within 1 px";
-        EXPECT_GE(matchedOurs, 97.0) << key << " " << kernel << ": segments of ours with a reference match within 1 px";
+        const double bar = kernel == "int8" ? kInt8ParityFloor : 97.0;
+        EXPECT_GE(matchedRef, bar) << key << " " << kernel << ": reference segments with a match of ours within 1 px";
+        EXPECT_GE(matchedOurs, bar) << key << " " << kernel << ": segments of ours with a reference match within 1 px";
     }
 }
 

@@ -26,8 +26,8 @@ Ptr<cv::mlsd::LineSegmentDetector> tinyDetector(const Params& p = Params())
     return cv::mlsd::createLineSegmentDetector(findModel("mlsd_320x320_tiny.onnx"), p);
 }
 
-// The precisions this build and CPU run: FP32, INT16 where there is AVX-512 VNNI, BF16 where
-// there is AMX-BF16.
+// The precisions this build and CPU run: FP32, INT16 and INT8 where there is AVX-512 VNNI, BF16
+// where there is AMX-BF16.
 std::vector<int> precisions()
 {
     std::vector<int> p{cv::mlsd::LineSegmentDetector::PRECISION_FP32};
@@ -35,6 +35,8 @@ std::vector<int> precisions()
         p.push_back(cv::mlsd::LineSegmentDetector::PRECISION_INT16);
     if (cv::mlsd::detail::bf16Available())
         p.push_back(cv::mlsd::LineSegmentDetector::PRECISION_BF16);
+    if (cv::mlsd::detail::int8Available())
+        p.push_back(cv::mlsd::LineSegmentDetector::PRECISION_INT8);
     return p;
 }
 

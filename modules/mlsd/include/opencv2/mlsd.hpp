@@ -87,7 +87,19 @@ public:
             AMX-BF16 (Intel Xeon Sapphire Rapids and later): AVX512_BF16's dot products alone
             measured no faster than FP32 on the CPUs tried (doc/performance.md, "PRECISION_BF16
             on AMX tiles", has its speed, line parity and sAP). */
-        PRECISION_BF16 = 2
+        PRECISION_BF16 = 2,
+        /** The 3x3 convolutions on 8-bit integers through AVX-512 VNNI (vpdpbusd, four times
+            FP32's multiply-adds per instruction): each input that is never negative (the output
+            of a ReLU: every 3x3 layer of the released models) quantised to 0..255 with one scale
+            per tensor, taken from its 99.99th percentile at every forward pass (the few larger
+            values saturate); weights to 8 bits
+            with one scale per output channel, bounded so that the 32-bit sums cannot overflow;
+            FP32 outputs. A 3x3 input with values below 0 runs as #PRECISION_INT16 for that pass;
+            the 1x1 convolutions and every other layer stay FP32. Lossy and opt-in: it keeps the
+            detections (sAP, F) rather than the network's outputs bit for bit;
+            doc/performance.md ("Reduced precision: PRECISION_INT8") has its speed, sAP, F and
+            line parity against FP32 and INT16. */
+        PRECISION_INT8 = 3
     };
 
     /** @brief Detection settings.
@@ -264,9 +276,10 @@ public:
             model. */
         CV_PROP_RW String fastConvolutionKernel;
 
-        /** #PRECISION_FP32 (default), #PRECISION_INT16 or #PRECISION_BF16 (with #fastConvolution).
-            INT16 needs a CPU and build with AVX-512 VNNI (OpenCV's AVX512_ICL dispatch mode: Intel
-            Ice Lake and later server cores, AMD Zen 4 and later), BF16 one with AMX-BF16 (and a
+        /** #PRECISION_FP32 (default), #PRECISION_INT16, #PRECISION_BF16 or #PRECISION_INT8 (with
+            #fastConvolution). INT16 and INT8 need a CPU and build with AVX-512 VNNI (OpenCV's
+            AVX512_ICL dispatch mode: Intel Ice Lake and later server cores, AMD Zen 4 and
+            later), BF16 one with AMX-BF16 (and a
             Linux that grants the process the tile state); elsewhere, with #fastConvolution off,
             or with a backend or target other than OpenCV's CPU, they are refused with a
             cv::Exception (StsNotImplemented). Changing it in setParams() re-imports the model. */

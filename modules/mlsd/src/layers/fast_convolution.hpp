@@ -192,15 +192,17 @@ inline void packDirectWeights(const float* w, const float* b, int cout, int cin,
     }
 }
 
-// INT16 3x3 direct convolution (fast_convolution_int16.simd.hpp): quantised inputs, 2 channels
-// per 32-bit lane, s16 weights, int32 sums turned back into floats per output channel.
-struct Int16Problem
+// The integer 3x3 direct convolutions (fast_convolution_integer.simd.hpp), INT16 and INT8:
+// quantised inputs, several channels per 32-bit word (2 x s16 "pairs" or 4 x u8 "quads"), weights
+// alike (s16 or s8), int32 sums turned back into floats per output channel. One problem, one
+// quantisation job and one kernel entry serve both: the word's layout is the only difference.
+struct IntegerProblem
 {
-    const uint32_t* input; //!< pairs (ceil(cin / 2)) padded planes of 2 x s16, planeStride apart
+    const uint32_t* input; //!< words (ceil(cin / channels per word)) padded planes, planeStride apart
     size_t planeStride;
-    int pairs;
+    int words;
     int offsets[9];        //!< as Problem::offsets
-    const int32_t* weights; //!< packed [ceil(cout / MR)][pairs][9][MR], 2 x s16 per word
+    const int32_t* weights; //!< packed [ceil(cout / MR)][words][9][MR], as the input's words
     const float* scale;    //!< [ceil(cout / MR) * MR]: input scale x weight scale
     const float* bias;     //!< [ceil(cout / MR) * MR]
     int cout;
@@ -211,26 +213,30 @@ struct Int16Problem
     int outWidth, rowLen, outRows;  //!< as Problem's
 };
 
-// The quantisation of a layer's input into Int16Problem::input's padded planes of pairs.
+// The quantisation of a layer's input into IntegerProblem::input's padded planes of words.
 struct QuantizeJob
 {
     const float* input;    //!< cin planes of height x width
     int cin, height, width, dilation;
     int paddedWidth;       //!< padded row length, width + 2 dilation
-    size_t planeStride;    //!< of the output planes, in pairs
+    size_t planeStride;    //!< of the output planes, in words
     float invScale;        //!< 1 / the input's scale
-    int limit;             //!< quantised values are saturated to +-limit
+    int low, high;         //!< quantised values are saturated to [low, high] (no zero point: 0 is 0)
     uint32_t* output;
 };
 
-struct Int16Kernel
+//! One integer kernel: INT16 (vpdpwssd on 2 x s16) or INT8 (vpdpbusd on 4 x u8 inputs and
+//! 4 x s8 weights); channelsPerWord 2 or 4.
+struct IntegerKernel
 {
     const char* name;
     int mr;
     int tileSize;
-    void (*run3)(const Int16Problem& p, int tileBegin, int tileEnd);
-    void (*quantize)(const QuantizeJob& j, int pairBegin, int pairEnd);
-    float (*absMax)(const float* x, size_t n);  //!< largest |x[i]|, NaNs left out
+    int channelsPerWord;
+    void (*run3)(const IntegerProblem& p, int tileBegin, int tileEnd);
+    void (*quantize)(const QuantizeJob& j, int wordBegin, int wordEnd);
+    //! the smallest and largest x[i] (0 where there are none), NaNs left out
+    void (*range)(const float* x, size_t n, float& lo, float& hi);
 };
 
 // BF16 convolution, stride-1 3x3 or 1x1, on AMX tiles (fast_convolution_bf16.simd.hpp): inputs
@@ -294,9 +300,10 @@ inline bool bf16TilesPay(int taps, int cin, int cout)
 //! use the tile state (run null elsewhere); fast_convolution_kernels.cpp.
 Bf16Kernel availableBf16Kernel();
 
-//! The INT16 kernel this build has and this CPU runs (run3 null where there is none: the build
-//! lacks AVX512_ICL, or the CPU VNNI); fast_convolution_kernels.cpp.
-Int16Kernel availableInt16Kernel();
+//! The integer kernel of @p precision (LineSegmentDetector::PRECISION_INT16 or PRECISION_INT8)
+//! this build has and this CPU runs (run3 null where there is none: the build lacks AVX512_ICL,
+//! or the CPU VNNI); fast_convolution_kernels.cpp.
+IntegerKernel availableIntegerKernel(int precision);
 
 //! The plain C++ reference kernel (fast_convolution_scalar.cpp), name "scalar".
 Kernel scalarKernel();

@@ -6,20 +6,20 @@
 // dispatched builds (SSE4_1, AVX2, AVX512_SKX where the compiler and OpenCV's dispatch list have
 // them) are declared by the generated fast_convolution.simd_declarations.hpp, as OpenCV's own
 // dispatched kernels are. A dispatched build is offered only on a CPU that has its instruction
-// set (cv::checkHardwareSupport); the scalar reference always is, last. The INT16 kernel
-// (fast_convolution_int16.simd.hpp) has one build, AVX512_ICL, the first dispatch mode with VNNI;
-// the BF16 one (fast_convolution_bf16.simd.hpp) one build, AVX512_SKX, offered where the CPU has
-// AMX-BF16 and Linux grants the process the tile state (amxUsable: no dispatch mode names AMX).
+// set (cv::checkHardwareSupport); the scalar reference always is, last. The integer kernels,
+// INT16 and INT8 (fast_convolution_integer.simd.hpp), have one build, AVX512_ICL, the first
+// dispatch mode with VNNI; the BF16 one (fast_convolution_bf16.simd.hpp) one build, AVX512_SKX,
+// offered where the CPU has AMX-BF16 and Linux grants the process the tile state (amxUsable: no dispatch mode names AMX).
 
 #include "../precomp.hpp"
 #include "fast_convolution.hpp"
 
 // The baseline builds first: each declarations header leaves OpenCV's namespace macros undefined.
 #include "fast_convolution.simd.hpp"
-#include "fast_convolution_int16.simd.hpp"
+#include "fast_convolution_integer.simd.hpp"
 #include "fast_convolution_bf16.simd.hpp"
 #include "layers/fast_convolution.simd_declarations.hpp"
-#include "layers/fast_convolution_int16.simd_declarations.hpp"
+#include "layers/fast_convolution_integer.simd_declarations.hpp"
 #include "layers/fast_convolution_bf16.simd_declarations.hpp"
 
 #include <cctype>
@@ -73,13 +73,16 @@ bool sameName(const std::string& a, const char* b)
     return true;
 }
 
-Int16Kernel findInt16Kernel()
+// The integer kernels by precision: INT16 and INT8 are one kernel table, built once per
+// instruction set, which differ in the word's layout only.
+IntegerKernel findIntegerKernel(bool int8)
 {
 #if CV_TRY_AVX512_ICL && !CV_CPU_FORCE_AVX512_ICL
     if (checkHardwareSupport(CV_CPU_AVX512_ICL))
-        return opt_AVX512_ICL::int16Kernel();
+        return int8 ? opt_AVX512_ICL::int8Kernel() : opt_AVX512_ICL::int16Kernel();
 #endif
-    return cpu_baseline::int16Kernel();  // a kernel where the baseline has VNNI, else null entries
+    // A kernel where the baseline has VNNI, else null entries.
+    return int8 ? cpu_baseline::int8Kernel() : cpu_baseline::int16Kernel();
 }
 
 #ifdef MLSD_HAVE_AMX_CHECK
@@ -148,10 +151,11 @@ Bf16Kernel availableBf16Kernel()
     return k;
 }
 
-Int16Kernel availableInt16Kernel()
+IntegerKernel availableIntegerKernel(int precision)
 {
-    static const Int16Kernel k = findInt16Kernel();
-    return k;
+    static const IntegerKernel int16 = findIntegerKernel(false), int8 = findIntegerKernel(true);
+    CV_Assert(precision == LineSegmentDetector::PRECISION_INT16 || precision == LineSegmentDetector::PRECISION_INT8);
+    return precision == LineSegmentDetector::PRECISION_INT8 ? int8 : int16;
 }
 
 const std::vector<Kernel>& availableKernels()
@@ -198,7 +202,12 @@ std::string FastConvolutionSettings::kernelName() const
 
 bool int16Available()
 {
-    return fast_convolution::availableInt16Kernel().run3 != nullptr;
+    return fast_convolution::availableIntegerKernel(LineSegmentDetector::PRECISION_INT16).run3 != nullptr;
+}
+
+bool int8Available()
+{
+    return fast_convolution::availableIntegerKernel(LineSegmentDetector::PRECISION_INT8).run3 != nullptr;
 }
 
 bool bf16Available()
@@ -216,18 +225,18 @@ FastConvolutionSettings fastConvolutionSettingsFor(const LineSegmentDetector::Pa
     settings.precision = p.precision;
     if (p.precision == LineSegmentDetector::PRECISION_FP32)
         return settings;
-    const bool int16 = p.precision == LineSegmentDetector::PRECISION_INT16;
-    if (!int16 && p.precision != LineSegmentDetector::PRECISION_BF16)
-        CV_Error(Error::StsOutOfRange, "mlsd: Params::precision must be PRECISION_FP32 (0), PRECISION_INT16 (1) or PRECISION_BF16 (2), "
-                                       "got " + std::to_string(p.precision));
-    const std::string name = int16 ? "PRECISION_INT16" : "PRECISION_BF16";
+    const bool int16 = p.precision == LineSegmentDetector::PRECISION_INT16, int8 = p.precision == LineSegmentDetector::PRECISION_INT8;
+    if (!int16 && !int8 && p.precision != LineSegmentDetector::PRECISION_BF16)
+        CV_Error(Error::StsOutOfRange, "mlsd: Params::precision must be PRECISION_FP32 (0), PRECISION_INT16 (1), PRECISION_BF16 (2) "
+                                       "or PRECISION_INT8 (3), got " + std::to_string(p.precision));
+    const std::string name = int16 ? "PRECISION_INT16" : int8 ? "PRECISION_INT8" : "PRECISION_BF16";
     if (!settings.kernel)
         CV_Error(Error::StsNotImplemented, "mlsd: " + name + " runs in the fast convolution layers: it needs fastConvolution on, "
                                            "the OpenCV backend and the CPU target");
-    if (int16 && !int16Available())
-        CV_Error(Error::StsNotImplemented, "mlsd: PRECISION_INT16 needs AVX-512 VNNI (OpenCV's AVX512_ICL dispatch mode), which this "
+    if ((int16 && !int16Available()) || (int8 && !int8Available()))
+        CV_Error(Error::StsNotImplemented, "mlsd: " + name + " needs AVX-512 VNNI (OpenCV's AVX512_ICL dispatch mode), which this "
                                            "build or CPU lacks");
-    if (!int16 && !bf16Available())
+    if (p.precision == LineSegmentDetector::PRECISION_BF16 && !bf16Available())
         CV_Error(Error::StsNotImplemented, "mlsd: PRECISION_BF16 needs Intel AMX-BF16 (granted to the process by Linux 5.16 or later) "
                                            "and an x86-64 build with AVX-512, which this build, CPU or OS lacks (or OPENCV_MLSD_CPU_DISABLE hides)");
     return settings;

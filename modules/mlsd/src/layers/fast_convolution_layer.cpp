@@ -12,8 +12,8 @@
 //  - Winograd F(4x4, 3x3) for the 3x3 layers where it pays (useWinograd), its products run as
 //    GEMMs by the 1x1 kernel;
 //  - the stem (stride 2) through the direct kernel on the input's 4 phases (forwardStride2);
-//  - with PRECISION_INT16, the stride-1 3x3 layers on 16-bit integers (forwardInt16,
-//    fast_convolution_int16.simd.hpp);
+//  - with PRECISION_INT16 (PRECISION_INT8), the stride-1 3x3 layers on 16-bit (8-bit) integers
+//    (forwardInteger, fast_convolution_integer.simd.hpp);
 //  - with PRECISION_BF16, the stride-1 3x3 and 1x1 layers on AMX tiles (forwardBf16,
 //    fast_convolution_bf16.simd.hpp).
 // The graph side, which nodes become this layer's op type, is graph/speed_rewrites.cpp.
@@ -79,11 +79,16 @@ public:
         fast_convolution::packDirectWeights(w, b.empty() ? nullptr : b.ptr<float>(), cout, cin, taps, mr, packed, bias);
         blocks = blocksN;
 
-        // PRECISION_INT16: the 3x3 layers run the INT16 kernel, direct (the 1x1 ones, memory-bound
-        // in M-LSD, stay FP32: doc/performance.md, "Reduced precision").
-        runsInt16 = taps == 9 && stride == 1 && settings.precision == LineSegmentDetector::PRECISION_INT16;
-        if (runsInt16)
-            packInt16(w);
+        // PRECISION_INT16 and PRECISION_INT8: the 3x3 layers run the integer kernels, direct (the
+        // 1x1 ones, memory-bound in M-LSD, stay FP32: doc/performance.md, "Reduced precision").
+        // An INT8 layer keeps INT16 weights too, for the inputs that are not all >= 0.
+        const bool int8 = settings.precision == LineSegmentDetector::PRECISION_INT8;
+        runsInteger = taps == 9 && stride == 1 && (settings.precision == LineSegmentDetector::PRECISION_INT16 || int8);
+        if (runsInteger)
+            packInteger(w, LineSegmentDetector::PRECISION_INT16, int16Weights);
+        int8Weights = IntegerWeights();
+        if (runsInteger && int8)
+            packInteger(w, LineSegmentDetector::PRECISION_INT8, int8Weights);
         // PRECISION_BF16: the stride-1 layers bf16TilesPay() names run the AMX kernel, direct
         // (on tiles the products cost less than Winograd's transforms would).
         runsBf16 = stride == 1 && settings.precision == LineSegmentDetector::PRECISION_BF16 && fast_convolution::bf16TilesPay(taps, cin, cout);
@@ -91,7 +96,7 @@ public:
             packBf16(w);
 
         // Winograd F(4x4, 3x3) where it pays (see useWinograd).
-        winograd = !runsInt16 && !runsBf16 && taps == 9 && stride == 1 && dilation == 1 && cin >= 32 && cout >= 32 && kernel.winogradInput;
+        winograd = !runsInteger && !runsBf16 && taps == 9 && stride == 1 && dilation == 1 && cin >= 32 && cout >= 32 && kernel.winogradInput;
         if (winograd)
         {
             // U[xi] = (G g G^T) per (o, c), packed per xi as the 1x1 kernel reads weights, with
@@ -166,11 +171,12 @@ public:
             internals.assign(1, dnn::MatShape{1, int(size_t(cin) * 4 * g.phaseStride)});
             return false;
         }
-        if (runsInt16)
+        if (runsInteger)
         {
-            // A pair of s16 is 4 bytes a position, as a float: the planes fit a float buffer.
-            const Geometry g = geometry(inputs[0][2], inputs[0][3], int16Kernel.tileSize);
-            internals.assign(1, dnn::MatShape{1, int(size_t(pairs) * g.planeStride)});
+            // A word is 4 bytes a position, as a float: the planes fit a float buffer. INT16's
+            // pairs are the more words (an INT8 layer may run either).
+            const Geometry g = geometry(inputs[0][2], inputs[0][3], int16Weights.kernel.tileSize);
+            internals.assign(1, dnn::MatShape{1, int(size_t(int16Weights.words) * g.planeStride)});
             return false;
         }
         if (useWinograd(inputs[0][2], inputs[0][3]))
@@ -200,8 +206,8 @@ public:
             return forward1x1(src, skip, dst, internals);
         if (stride == 2)
             return forwardStride2(src, dst, internals);
-        if (runsInt16)
-            return forwardInt16(src, skip, dst, internals);
+        if (runsInteger)
+            return forwardInteger(src, skip, dst, internals);
         if (useWinograd(src.size[2], src.size[3]))
             return forwardWinograd(src, skip, dst);
         const int H = src.size[2], W = src.size[3], d = dilation;
@@ -285,27 +291,45 @@ public:
         }
     }
 
-    // 16-bit data (PRECISION_INT16): inputs are quantised to +-kActivationLimit, weights to at
-    // most +-32767 with one scale per output channel, chosen so that the int32 sums cannot
-    // overflow whatever the input: sum |w_q| * kActivationLimit < 2^31 for every output channel.
-    // 8191 balances the two errors on M-LSD's layers (doc/performance.md, "Reduced precision").
-    static const int kActivationLimit = 8191;
-
-    // Weights for the INT16 kernel: per output channel the scale that meets both bounds, s16 =
-    // round(w / scale), 2 input channels to a word (the first in the low half), packed per block
-    // of mr output channels, per pair and tap.
-    void packInt16(const float* w)
+    // Integer data, PRECISION_INT16 and PRECISION_INT8: the weights of one precision for its
+    // kernel, with one scale per output channel, and the range its inputs are quantised to.
+    struct IntegerWeights
     {
-        int16Kernel = fast_convolution::availableInt16Kernel();
-        if (!int16Kernel.run3)
-            CV_Error(Error::StsNotImplemented, "mlsd: MlsdFastConvolution '" + name +
-                                               "': PRECISION_INT16 needs AVX-512 VNNI (OpenCV's AVX512_ICL), which this build or CPU lacks");
-        const int mr = int16Kernel.mr, blocksN = (cout + mr - 1) / mr, n = cin * 9;
+        fast_convolution::IntegerKernel kernel = {"none", 0, 0, 0, nullptr, nullptr, nullptr};
+        int words = 0;             // ceil(cin / kernel.channelsPerWord)
+        int low = 0, high = 0;     // quantised inputs
+        std::vector<int32_t> packed;
+        std::vector<float> scale;  // per output channel
+    };
+
+    // INT16: inputs are quantised to +-kInt16ActivationLimit, weights to at most +-32767; 8191
+    // balances the two errors on M-LSD's layers (doc/performance.md, "Reduced precision"). INT8:
+    // inputs that are never negative (a ReLU's: the decoder's 3x3 layers) to 0..255 without a
+    // zero point, weights to at most +-127. Either way the weight scale of each output channel
+    // is chosen so that the int32 sums cannot overflow whatever the input: sum |w_q| x the
+    // largest |x_q| < 2^31.
+    static const int kInt16ActivationLimit = 8191, kInt8ActivationLimit = 255;
+
+    // Weights for the integer kernel of @p precision: per output channel the scale that meets
+    // both bounds, round(w / scale), 2 (4) input channels to a word, the first in the low bits,
+    // packed per block of mr output channels, per word and tap.
+    void packInteger(const float* w, int precision, IntegerWeights& iw)
+    {
+        const bool int8 = precision == LineSegmentDetector::PRECISION_INT8;
+        const char* precisionName = int8 ? "PRECISION_INT8" : "PRECISION_INT16";
+        iw.kernel = fast_convolution::availableIntegerKernel(precision);
+        if (!iw.kernel.run3)
+            CV_Error(Error::StsNotImplemented, "mlsd: MlsdFastConvolution '" + name + "': " + precisionName +
+                                               " needs AVX-512 VNNI (OpenCV's AVX512_ICL), which this build or CPU lacks");
+        const int per = iw.kernel.channelsPerWord, bits = 32 / per, weightLimit = (1 << (bits - 1)) - 1;
+        iw.high = int8 ? kInt8ActivationLimit : kInt16ActivationLimit;
+        iw.low = int8 ? 0 : -kInt16ActivationLimit;
+        const int mr = iw.kernel.mr, blocksN = (cout + mr - 1) / mr, n = cin * 9;
         // Rounding adds at most n / 2 to sum |w_q|: keep n below the budget.
-        const double budget = double(INT_MAX / kActivationLimit) - n;
-        pairs = (cin + 1) / 2;
-        packed16.assign(size_t(blocksN) * pairs * 9 * mr, 0);
-        wScale.assign(size_t(blocksN) * mr, 0.f);
+        const double budget = double(INT_MAX / iw.high) - n;
+        iw.words = (cin + per - 1) / per;
+        iw.packed.assign(size_t(blocksN) * iw.words * 9 * mr, 0);
+        iw.scale.assign(size_t(blocksN) * mr, 0.f);
         for (int o = 0; o < cout; o++)
         {
             const float* wo = w + size_t(o) * n;
@@ -315,44 +339,95 @@ public:
                 top = std::max(top, double(std::abs(wo[i])));
                 l1 += std::abs(wo[i]);
             }
-            const double s = top > 0 ? std::max(top / 32767, l1 / budget) : 1.0;
-            wScale[o] = float(s);
+            const double s = top > 0 ? std::max(top / weightLimit, l1 / budget) : 1.0;
+            iw.scale[o] = float(s);
             for (int c = 0; c < cin; c++)
                 for (int k = 0; k < 9; k++)
                 {
-                    const int q = std::max(-32767, std::min(32767, int(std::lrint(wo[c * 9 + k] / s))));
-                    uint32_t& word = reinterpret_cast<uint32_t&>(packed16[((size_t(o / mr) * pairs + c / 2) * 9 + k) * mr + o % mr]);
-                    word |= uint32_t(uint16_t(int16_t(q))) << (16 * (c % 2));
+                    const int q = std::max(-weightLimit, std::min(weightLimit, int(std::lrint(wo[c * 9 + k] / s))));
+                    uint32_t& word = reinterpret_cast<uint32_t&>(iw.packed[((size_t(o / mr) * iw.words + c / per) * 9 + k) * mr + o % mr]);
+                    word |= (uint32_t(q) & ((1u << bits) - 1)) << (bits * (c % per));
                 }
         }
-        scaleNow.assign(wScale.size(), 0.f);
+        scaleNow.assign(iw.scale.size(), 0.f);
     }
 
-    // PRECISION_INT16, 3x3: the input quantised with one scale per tensor and forward pass, from
-    // its largest magnitude, into the padded planes of pairs; the kernel writes the float output
-    // planes as the FP32 direct path's.
-    void forwardInt16(const Mat& src, const Mat* skip, Mat& dst, std::vector<Mat>& internals)
+    // INT8's inputs are clipped at their kInt8ClipQuantile, estimated from every
+    // kInt8ClipStride-th value in kInt8ClipBins bins over [0, largest]: at the largest value the
+    // 255 steps are too coarse for the bulk of a ReLU's outputs, and the few values clipped
+    // cost less (doc/performance.md, "Reduced precision: PRECISION_INT8", has both measured).
+    static constexpr double kInt8ClipQuantile = 0.9999;
+    static const int kInt8ClipStride = 16, kInt8ClipBins = 4096;
+
+    // The clipping point of @p total values >= 0 (NaNs left out) whose largest is @p hi: per chunk
+    // of @p chunk values a histogram of the sample, in parallel; integer counts, so the same
+    // result whatever the split.
+    double clippedRange(const float* in, size_t total, size_t chunk, double hi) const
+    {
+        if (!(hi > 0 && hi < 1e30))
+            return hi;
+        const int chunks = int((total + chunk - 1) / chunk), bins = kInt8ClipBins;
+        std::vector<int> counts(size_t(chunks) * bins, 0);
+        const float toBin = float(bins / hi);
+        parallel_for_(Range(0, chunks), [&](const Range& r) {
+            for (int k = r.start; k < r.end; k++)
+            {
+                int* h = counts.data() + size_t(k) * bins;
+                const float* x = in + size_t(k) * chunk;
+                const size_t n = std::min(chunk, total - size_t(k) * chunk);
+                for (size_t i = 0; i < n; i += kInt8ClipStride)
+                    if (x[i] == x[i])
+                        h[std::min(bins - 1, std::max(0, int(x[i] * toBin)))]++;
+            }
+        });
+        std::vector<int64> histogram(bins, 0);
+        int64 sampled = 0;
+        for (int k = 0; k < chunks; k++)
+            for (int b = 0; b < bins; b++)
+            {
+                histogram[b] += counts[size_t(k) * bins + b];
+                sampled += counts[size_t(k) * bins + b];
+            }
+        const int64 below = int64(std::ceil(kInt8ClipQuantile * double(sampled)));
+        int64 seen = 0;
+        for (int b = 0; b < bins; b++)
+        {
+            seen += histogram[b];
+            if (seen >= below)
+                return hi * (b + 1) / bins;
+        }
+        return hi;
+    }
+
+    // PRECISION_INT16 and PRECISION_INT8, 3x3: the input quantised with one scale per tensor and
+    // forward pass, from its range, into the padded planes of words; the kernel writes the float
+    // output planes as the FP32 direct path's. An INT8 layer whose input has a value below 0
+    // runs INT16 for that pass: 8 bits without a zero point hold no negative values.
+    void forwardInteger(const Mat& src, const Mat* skip, Mat& dst, std::vector<Mat>& internals)
     {
         const int H = src.size[2], W = src.size[3], d = dilation;
-        const Geometry g = geometry(H, W, int16Kernel.tileSize);
+        const Geometry g = geometry(H, W, int16Weights.kernel.tileSize);
         uint32_t* planes = reinterpret_cast<uint32_t*>(internals[0].ptr<float>());
         for (int n = 0; n < src.size[0]; n++)
         {
             const float* in = src.ptr<float>(n);
-            // The largest magnitude, per chunk in parallel (cv::minMaxIdx runs on one thread),
-            // then over the chunks: the same value whatever the split.
+            // The range, per chunk in parallel (cv::minMaxIdx runs on one thread), then over the
+            // chunks: the same values whatever the split.
             const size_t total = size_t(cin) * H * W, chunk = 1 << 16;
             const int chunks = int((total + chunk - 1) / chunk);
-            std::vector<float> maxima(chunks, 0.f);
+            std::vector<float> lows(chunks, 0.f), highs(chunks, 0.f);
             parallel_for_(Range(0, chunks), [&](const Range& r) {
                 for (int k = r.start; k < r.end; k++)
-                    maxima[k] = int16Kernel.absMax(in + size_t(k) * chunk, std::min(chunk, total - size_t(k) * chunk));
+                    int16Weights.kernel.range(in + size_t(k) * chunk, std::min(chunk, total - size_t(k) * chunk), lows[k], highs[k]);
             });
-            const double range = *std::max_element(maxima.begin(), maxima.end());
+            const double lo = *std::min_element(lows.begin(), lows.end()), hi = *std::max_element(highs.begin(), highs.end());
+            const IntegerWeights& iw = int8Weights.kernel.run3 && lo >= 0 ? int8Weights : int16Weights;
+            // INT8 clips at a high percentile rather than the largest value (clippedRange).
+            const double range = &iw == &int8Weights ? clippedRange(in, total, chunk, hi) : std::max(-lo, hi);
             // An all-zero (or non-finite) input keeps scale 1: zeros stay zeros, the rest saturates.
-            const float sx = range > 0 && range < 1e30 ? float(range / kActivationLimit) : 1.f;
+            const float sx = range > 0 && range < 1e30 ? float(range / iw.high) : 1.f;
             for (int o = 0; o < cout; o++)
-                scaleNow[o] = sx * wScale[o];
+                scaleNow[o] = sx * iw.scale[o];
             fast_convolution::QuantizeJob j;
             j.input = in;
             j.cin = cin;
@@ -362,16 +437,17 @@ public:
             j.paddedWidth = g.paddedWidth;
             j.planeStride = g.planeStride;
             j.invScale = 1.f / sx;
-            j.limit = kActivationLimit;
+            j.low = iw.low;
+            j.high = iw.high;
             j.output = planes;
-            parallel_for_(Range(0, pairs), [&](const Range& r) { int16Kernel.quantize(j, r.start, r.end); });
+            parallel_for_(Range(0, iw.words), [&](const Range& r) { iw.kernel.quantize(j, r.start, r.end); });
 
-            fast_convolution::Int16Problem p;
+            fast_convolution::IntegerProblem p;
             p.input = planes;
             p.planeStride = g.planeStride;
-            p.pairs = pairs;
+            p.words = iw.words;
             setTapOffsets(p.offsets, g.paddedWidth, d);
-            p.weights = packed16.data();
+            p.weights = iw.packed.data();
             p.scale = scaleNow.data();
             p.bias = bias.data();
             p.cout = cout;
@@ -379,8 +455,8 @@ public:
             p.activation = activation;
             p.residual = skip ? skip->ptr<float>(n) : nullptr;
             setOutputPlanes(p, H, W, g.paddedWidth);
-            const int tiles = int(g.outStride / int16Kernel.tileSize);
-            parallel_for_(Range(0, tiles), [&](const Range& r) { int16Kernel.run3(p, r.start, r.end); },
+            const int tiles = int(g.outStride / iw.kernel.tileSize);
+            parallel_for_(Range(0, tiles), [&](const Range& r) { iw.kernel.run3(p, r.start, r.end); },
                           std::min(double(tiles), 8.0 * std::max(1, getNumThreads())));
         }
     }
@@ -620,7 +696,7 @@ public:
                 offsets[ky * 3 + kx] = (ky * paddedWidth + kx) * d;
     }
 
-    // The kernel (Problem or Int16Problem) writes rows x width output planes (and adds the
+    // The kernel (Problem or IntegerProblem) writes rows x width output planes (and adds the
     // residual) itself, from its flattened grid of rows of rowLen positions.
     template <class KernelProblem>
     static void setOutputPlanes(KernelProblem& p, int rows, int width, int rowLen)
@@ -767,13 +843,11 @@ private:
     int dilation = 1, stride = 1, activation = 0, cin = 0, cout = 0, blocks = 0, taps = 9;
     bool winograd = false, residual = false;
     std::vector<float> packed, bias, wgWeights, zeros;
-    // PRECISION_INT16 (3x3 only): the kernel, s16 weights 2 to a word, their per-channel scales,
-    // and the per-forward scales (the input's folded in).
-    bool runsInt16 = false;
-    int pairs = 0;
-    fast_convolution::Int16Kernel int16Kernel = {"none", 0, 0, nullptr, nullptr, nullptr};
-    std::vector<int32_t> packed16;
-    std::vector<float> wScale, scaleNow;
+    // PRECISION_INT16 and PRECISION_INT8 (3x3 only): the INT16 weights (and the INT8 ones with
+    // PRECISION_INT8), and the per-forward scales (the input's folded in).
+    bool runsInteger = false;
+    IntegerWeights int16Weights, int8Weights;
+    std::vector<float> scaleNow;
     // PRECISION_BF16 (3x3 and 1x1): the kernel, the weight tiles of both halves.
     bool runsBf16 = false;
     int bf16Groups = 0;
