@@ -171,6 +171,12 @@ struct Kernel
     void (*winogradInput)(const WinogradChunk& w);   //!< F(4x4, 3x3) transforms
     void (*winogradOutput)(const WinogradChunk& w);
     void (*depthwise)(const DepthwiseRow& r);        //!< depthwise 3x3, stride 1 or 2
+    //! A row of W input floats into the kWinogradM phases of a zeroed padded row (phaseOffset
+    //! apart): phase ph holds columns kWinogradM j + ph - 1 (the first, column -1, stays zero).
+    void (*winogradSplitRow)(const float* src, int W, float* row, size_t phaseOffset);
+    //! The kWinogradM phases of an output row (phase ph holds columns kWinogradM j + ph) into
+    //! W floats, plus @p residual's where it is not null.
+    void (*winogradMergeRow)(const float* row, size_t phaseOffset, int W, const float* residual, float* dst);
 };
 
 //! A convolution's weights [cout][cin][taps] (and bias, or none) packed as run3 / run1 read them:

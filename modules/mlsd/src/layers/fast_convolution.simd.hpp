@@ -247,6 +247,48 @@ void winogradOutput(const WinogradChunk& w)
     }
 }
 
+// The phases of the Winograd input and output rows: 4 columns apart, so VEC groups of 4 are one
+// 4-way deinterleave (or interleave), the ends one float at a time.
+static_assert(M == 4, "the phase split is written for F(4x4, 3x3)");
+
+void winogradSplitRow(const float* src, int W, float* row, size_t phaseOffset)
+{
+    float* phase[M] = {row, row + phaseOffset, row + 2 * phaseOffset, row + 3 * phaseOffset};
+    for (int ph = 1; ph < M && ph - 1 < W; ph++)  // group 0: columns -1 (zero), 0, 1, 2
+        phase[ph][0] = src[ph - 1];
+    int j = 1;
+    for (; M * (j + VEC) <= W + 1; j += VEC)
+    {
+        v_float32 a, b, c, d;
+        v_load_deinterleave(src + M * j - 1, a, b, c, d);
+        v_store(phase[0] + j, a);
+        v_store(phase[1] + j, b);
+        v_store(phase[2] + j, c);
+        v_store(phase[3] + j, d);
+    }
+    for (; M * j - 1 < W; j++)
+        for (int ph = 0; ph < M && M * j + ph - 1 < W; ph++)
+            phase[ph][j] = src[M * j + ph - 1];
+}
+
+void winogradMergeRow(const float* row, size_t phaseOffset, int W, const float* residual, float* dst)
+{
+    const float* phase[M] = {row, row + phaseOffset, row + 2 * phaseOffset, row + 3 * phaseOffset};
+    int j = 0;
+    for (; M * (j + VEC) <= W; j += VEC)
+        v_store_interleave(dst + M * j, vx_load(phase[0] + j), vx_load(phase[1] + j), vx_load(phase[2] + j), vx_load(phase[3] + j));
+    for (; M * j < W; j++)
+        for (int ph = 0; ph < M && M * j + ph < W; ph++)
+            dst[M * j + ph] = phase[ph][j];
+    if (!residual)
+        return;
+    int x = 0;
+    for (; x + VEC <= W; x += VEC)
+        v_store(dst + x, add(vx_load(dst + x), vx_load(residual + x)));
+    for (; x < W; x++)
+        dst[x] += residual[x];
+}
+
 // Depthwise 3x3 along one output row, VEC outputs at a time (the padded rows make every vector
 // whole; stride 2 reads even and odd columns apart), the taps summed in depthwiseAt()'s order.
 void depthwise(const DepthwiseRow& r)
@@ -313,14 +355,15 @@ const char* isaName()
 
 Kernel simdKernel()
 {
-    return Kernel{isaName(), MR, VEC * NR, run3, run1, VEC, winogradInput, winogradOutput, depthwise};
+    return Kernel{isaName(), MR, VEC * NR, run3, run1, VEC, winogradInput, winogradOutput, depthwise, winogradSplitRow,
+                  winogradMergeRow};
 }
 
 #else  // !CV_SIMD
 
 Kernel simdKernel()
 {
-    return Kernel{"none", 0, 0, nullptr, nullptr, 0, nullptr, nullptr, nullptr};
+    return Kernel{"none", 0, 0, nullptr, nullptr, 0, nullptr, nullptr, nullptr, nullptr, nullptr};
 }
 
 #endif  // CV_SIMD

@@ -634,15 +634,8 @@ public:
                             float* row = padded + size_t(c) * bandPlane + size_t(k) * g.rowLen;
                             std::fill(row, row + g.rowLen, 0.f);
                             const int y = y0 + k - 1;
-                            if (y < 0 || y >= H)
-                                continue;
-                            const float* sr = in + (size_t(c) * H + y) * W;
-                            for (int ph = 0; ph < m; ph++)
-                            {
-                                float* dp = row + size_t(ph) * g.phaseOffset;
-                                for (int j = ph == 0 ? 1 : 0, x = m * j + ph - 1; x < W; j++, x += m)
-                                    dp[j] = sr[x];
-                            }
+                            if (y >= 0 && y < H)
+                                kernel.winogradSplitRow(in + (size_t(c) * H + y) * W, W, row, g.phaseOffset);
                         }
                     for (int cr = 0; cr < rows; cr += g.rowsPerChunk)
                         for (int chunk = 0; chunk < colChunks; chunk++)
@@ -651,22 +644,9 @@ public:
                     // The band's output rows, from their m phases, into the output planes.
                     for (int o = 0; o < cout; o++)
                         for (int y = y0; y < std::min(H, y0 + m * rows); y++)
-                        {
-                            const float* e = outRows + size_t(o) * outBandPlane + size_t(y - y0) * g.outRowLen;
-                            float* d = out + (size_t(o) * H + y) * W;
-                            for (int ph = 0; ph < m; ph++)
-                            {
-                                const float* sp = e + size_t(ph) * g.outPhaseOffset;
-                                for (int j = 0, x = ph; x < W; j++, x += m)
-                                    d[x] = sp[j];
-                            }
-                            if (res)
-                            {
-                                const float* s = res + (size_t(o) * H + y) * W;
-                                for (int x = 0; x < W; x++)
-                                    d[x] += s[x];
-                            }
-                        }
+                            kernel.winogradMergeRow(outRows + size_t(o) * outBandPlane + size_t(y - y0) * g.outRowLen,
+                                                    g.outPhaseOffset, W, res ? res + (size_t(o) * H + y) * W : nullptr,
+                                                    out + (size_t(o) * H + y) * W);
                 }
             }, bands);
         }
@@ -839,7 +819,7 @@ private:
     }
 
     bool configured = false, hasRun = false;
-    fast_convolution::Kernel kernel = {"none", 0, 0, nullptr, nullptr, 0, nullptr, nullptr, nullptr};
+    fast_convolution::Kernel kernel = {"none", 0, 0, nullptr, nullptr, 0, nullptr, nullptr, nullptr, nullptr, nullptr};
     int dilation = 1, stride = 1, activation = 0, cin = 0, cout = 0, blocks = 0, taps = 9;
     bool winograd = false, residual = false;
     std::vector<float> packed, bias, wgWeights, zeros;

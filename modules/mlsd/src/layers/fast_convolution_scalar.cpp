@@ -74,7 +74,7 @@ void depthwise(const DepthwiseRow& r)
 
 Kernel scalarKernel()
 {
-    return Kernel{"scalar", 1, kTile, run3, run1, 1, nullptr, nullptr, depthwise};
+    return Kernel{"scalar", 1, kTile, run3, run1, 1, nullptr, nullptr, depthwise, nullptr, nullptr};
 }
 
 }}}} // namespace cv::mlsd::detail::fast_convolution

@@ -274,7 +274,7 @@ private:
 
     bool configured = false, hasRun = false, residual = false;
     int stride = 1, cin = 0, expanded = 0, cout = 0;
-    fast_convolution::Kernel kernel = {"none", 0, 0, nullptr, nullptr, 0, nullptr, nullptr, nullptr};
+    fast_convolution::Kernel kernel = {"none", 0, 0, nullptr, nullptr, 0, nullptr, nullptr, nullptr, nullptr, nullptr};
     std::vector<float> expandWeights, expandBias, projectWeights, projectBias;
 };
 
