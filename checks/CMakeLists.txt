@@ -107,10 +107,10 @@ if(MLSD_SYSTEM_PYTHON)
   add_test(NAME Mlsd_Training.pytest
            COMMAND ${MLSD_SYSTEM_PYTHON} -m pytest -q training/tests
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  # One torch thread beside the other tests of ctest -j2 (two oversubscribe the cores several times
-  # over), and started first (COST): it is the longest test.
-  set_tests_properties(Mlsd_Training.pytest PROPERTIES LABELS training SKIP_RETURN_CODE 77 COST 10000
-    ENVIRONMENT "MLSD_MODELS_DIR=${models};MLSD_TEST_DATA_PATH=${data};MLSD_TORCH_THREADS=1;OMP_NUM_THREADS=1")
+  # Alone (RUN_SERIAL), on torch's two threads: beside the other tests of ctest -j2 they
+  # oversubscribe the cores (19 min), on one thread beside them it is the whole run's length (16).
+  set_tests_properties(Mlsd_Training.pytest PROPERTIES LABELS training SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+    ENVIRONMENT "MLSD_MODELS_DIR=${models};MLSD_TEST_DATA_PATH=${data}")
   if(TARGET mlsd_detect)
     mlsd_add_check(Mlsd_Training.exported_model_loads_and_matches_official training training_export_check
                    $<TARGET_FILE:mlsd_detect> ${CMAKE_SOURCE_DIR} ${models} ${data})

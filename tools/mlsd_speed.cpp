@@ -292,8 +292,14 @@ int main(int argc, char** argv)
                 [&] { stock.setInput(blob); stock.forward(info.outputName); });
             const double netMs = networkMs.first, stockMs = networkMs.second;
             maps = maps.clone();
+            // The decode as detect() runs it after the network: the validation's gray input, the
+            // image for the refinement, and the stages (the detector's own Params).
+            const cv::mlsd::LineSegmentDetector::Params& dp = params;
+            std::vector<cv::mlsd::detail::Segment> decoded;
             const double decMs = medianMs(runs, [&] {
-                cv::mlsd::decodeSegments(maps, info.inputSize, img.size(), cv::mlsd::LineSegmentDetector::Params(), lines);
+                const cv::Mat gray = cv::mlsd::detail::validationImage(blob);
+                const cv::Mat image8u = cv::mlsd::detail::refinementImage(img);
+                cv::mlsd::detail::decodeStages(maps, &gray, &image8u, info.inputSize, img.size(), dp, decoded);
             });
             const double gflop = convGflop(net, cv::dnn::MatShape{1, info.inputChannels, info.inputSize.height, info.inputSize.width});
             std::printf("model %s %.3f %.3f %.3f %.3f %.3f %zu %.3f\n", key, detectMs, preMs, netMs, decMs, gflop, lines.size(), stockMs);

@@ -3,9 +3,7 @@ import os
 import pytest
 import torch
 
-# ctest runs this suite beside other tests (-j2): it sets MLSD_TORCH_THREADS=1 so that torch does not
-# oversubscribe the cores; alone, the suite takes both.
-torch.set_num_threads(int(os.environ.get("MLSD_TORCH_THREADS", "2")))
+torch.set_num_threads(2)  # ctest runs this suite alone (RUN_SERIAL): beside other tests, two threads oversubscribe the cores
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
