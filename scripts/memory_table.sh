@@ -2,12 +2,12 @@
 # Peak memory of one mlsd_detect run (read building.jpg, load the model, detect, draw), as
 # /usr/bin/time -f %M reports it, per model and precision; the first row is the program alone
 # (--help: the shared libraries it loads, Debian's OpenCV with imgcodecs' dependencies).
-#   scripts/memory_table.sh [PRECISIONS]       (after scripts/setup.sh; default "fp32 int16")
+#   scripts/memory_table.sh [PRECISIONS]       (after scripts/setup.sh; default "fp32 int16 int8")
 # A precision this CPU lacks prints "refused" in its column.
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 cd "$repo"
-precisions=${1:-fp32 int16}
+precisions=${1:-fp32 int16 int8}
 build=${BUILD_DIR:-build}; models=${MLSD_MODELS_DIR:-$repo/models}
 img=/usr/share/doc/opencv-doc/examples/data/building.jpg
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
