@@ -73,6 +73,16 @@ void photoRecords(const std::string& models, const cv::Mat& img, int runs)
     }
 }
 
+// The decode as detect() runs it after the network: the validation's gray input (from the
+// network's input blob), the image for the refinement, and the stages with @p params.
+void decodeAsDetect(const cv::Mat& maps, const cv::Mat& blob, const cv::Mat& img, cv::Size inputSize,
+                    const cv::mlsd::LineSegmentDetector::Params& params, std::vector<cv::mlsd::detail::Segment>& out)
+{
+    const cv::Mat gray = cv::mlsd::detail::validationImage(blob);
+    const cv::Mat image8u = cv::mlsd::detail::refinementImage(img);
+    cv::mlsd::detail::decodeStages(maps, &gray, &image8u, inputSize, img.size(), params, out);
+}
+
 // --what decode: "decode_stages KEY official_ms validated_ms default_ms official_segments
 // validated_segments default_segments" per model: the stages as detect() runs them on the
 // network's maps. official: Params::official(); validated: the defaults without the refinement
@@ -103,11 +113,7 @@ void decodeRecords(const std::string& models, const cv::Mat& img, int runs)
             validatedDecode);
         const std::pair<double, double> refined = alternatedMs(
             runs, validatedDecode,
-            [&] {
-                const cv::Mat gray = cv::mlsd::detail::validationImage(blob);
-                const cv::Mat image = cv::mlsd::detail::refinementImage(img);
-                cv::mlsd::detail::decodeStages(maps, &gray, &image, info.inputSize, img.size(), standard, c);
-            });
+            [&] { decodeAsDetect(maps, blob, img, info.inputSize, standard, c); });
         // The validated time from the second alternation too: the refinement's cost is their difference.
         std::printf("decode_stages %s %.3f %.3f %.3f %zu %zu %zu\n", key, ms.first, refined.first, refined.second, a.size(),
                     b.size(), c.size());
@@ -292,15 +298,8 @@ int main(int argc, char** argv)
                 [&] { stock.setInput(blob); stock.forward(info.outputName); });
             const double netMs = networkMs.first, stockMs = networkMs.second;
             maps = maps.clone();
-            // The decode as detect() runs it after the network: the validation's gray input, the
-            // image for the refinement, and the stages (the detector's own Params).
-            const cv::mlsd::LineSegmentDetector::Params& dp = params;
             std::vector<cv::mlsd::detail::Segment> decoded;
-            const double decMs = medianMs(runs, [&] {
-                const cv::Mat gray = cv::mlsd::detail::validationImage(blob);
-                const cv::Mat image8u = cv::mlsd::detail::refinementImage(img);
-                cv::mlsd::detail::decodeStages(maps, &gray, &image8u, info.inputSize, img.size(), dp, decoded);
-            });
+            const double decMs = medianMs(runs, [&] { decodeAsDetect(maps, blob, img, info.inputSize, params, decoded); });
             const double gflop = convGflop(net, cv::dnn::MatShape{1, info.inputChannels, info.inputSize.height, info.inputSize.width});
             std::printf("model %s %.3f %.3f %.3f %.3f %.3f %zu %.3f\n", key, detectMs, preMs, netMs, decMs, gflop, lines.size(), stockMs);
 

@@ -448,10 +448,7 @@ TEST(Mlsd_FastConvolution, stride2_stem_matches_cv_dnn_with_every_kernel)
         onnx::NodeProto* n = addNode(g, "Conv", "conv", {"x", "w", "b"}, {"t"});
         addInts(n, "kernel_shape", {3, 3});
         addInts(n, "strides", {2, 2});
-        onnx::AttributeProto* pad = n->add_attribute();
-        pad->set_name("auto_pad");
-        pad->set_type(onnx::AttributeProto::STRING);
-        pad->set_s("SAME_UPPER");
+        addString(n, "auto_pad", "SAME_UPPER");
         onnx::NodeProto* r = addNode(g, "Clip", "act", {"t"}, {"y"});
         addFloat(r, "min", 0.f);
         addFloat(r, "max", 6.f);
@@ -504,12 +501,7 @@ onnx::ModelProto blockModel(const BlockCase& c)
         if (group != 1)
             addInt(n, "group", group);
         if (k == 3 && stride == 2)
-        {
-            onnx::AttributeProto* pad = n->add_attribute();
-            pad->set_name("auto_pad");
-            pad->set_type(onnx::AttributeProto::STRING);
-            pad->set_s("SAME_UPPER");
-        }
+            addString(n, "auto_pad", "SAME_UPPER");
         else
             addInts(n, "pads", std::vector<int64_t>(4, k == 3 ? 1 : 0));
     };

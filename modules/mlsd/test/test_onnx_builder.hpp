@@ -83,6 +83,14 @@ inline void addFloat(onnx::NodeProto* n, const char* name, float v)
     a->set_f(v);
 }
 
+inline void addString(onnx::NodeProto* n, const char* name, const std::string& v)
+{
+    onnx::AttributeProto* a = n->add_attribute();
+    a->set_name(name);
+    a->set_type(onnx::AttributeProto::STRING);
+    a->set_s(v);
+}
+
 //! The model's bytes, as a file would hold them.
 inline std::string serialize(const onnx::ModelProto& m)
 {
