@@ -278,3 +278,45 @@ TEST(Mlsd_Decode, clipping_huge_segments_stays_finite)
 }
 
 }} // namespace
+
+namespace opencv_test { namespace {
+
+// The refinement on its own (detail::refineSegments), as it sees a segment from the network's
+// grid: a few degrees off the edge, its ends 5 px either side of it (beyond the 4 px search, so
+// only the middle of the segment sees the edge), with a weaker edge of the same polarity 3 px
+// beside the strong one (a step of a staircase). The strong edge's line, not the segment's
+// direction and not the weaker edge, is where it ends: both end points on it.
+TEST(Mlsd_Decode, refinement_puts_a_tilted_segment_on_the_strong_edge_beside_a_weaker_one)
+{
+    const double slope = 0.05, y0 = 240.3;  // the strong edge: y = y0 + slope (x - 320)
+    const double norm = std::sqrt(1 + slope * slope);
+    auto across = [&](double x, double y) { return (y - y0 - slope * (x - 320)) / norm; };
+    Mat img(480, 640, CV_32F);
+    for (int y = 0; y < img.rows; y++)
+        for (int x = 0; x < img.cols; x++)
+        {
+            // A pixel's share below each edge (its value sits at its centre, (x + 0.5, y + 0.5)).
+            const double d = across(x + 0.5, y + 0.5);
+            const double strong = std::min(1.0, std::max(0.0, d + 0.5)), weak = std::min(1.0, std::max(0.0, d - 3 + 0.5));
+            img.at<float>(y, x) = float(40 + 150 * strong + 30 * weak);
+        }
+    GaussianBlur(img, img, Size(), 1.0);
+    Mat u8;
+    img.convertTo(u8, CV_8U);
+
+    auto onEdge = [&](double x, double off) { return Vec2f(float(x - off * slope / norm), float(y0 + slope * (x - 320) + off / norm)); };
+    const Vec2f a = onEdge(80, 5), b = onEdge(560, -5);
+    std::vector<cv::mlsd::detail::Segment> segments(1);
+    segments[0].line = Vec4f(a[0], a[1], b[0], b[1]);
+    segments[0].score = 0.9f;
+    Params p;  // the defaults: refinement on, LSD's orientation
+    cv::mlsd::detail::refineSegments(u8, Vec2d(1.25, 0.9375), segments, p);  // 640 x 480 from 512 x 512
+    ASSERT_EQ(segments.size(), 1u) << "the segment lies along a strong edge: kept";
+    const Vec4f& l = segments[0].line;
+    const double off1 = across(l[0], l[1]), off2 = across(l[2], l[3]);
+    std::printf("[ refine ] end points off the strong edge: %.3f, %.3f px (given: 5, -5)\n", off1, off2);
+    EXPECT_LE(std::abs(off1), 0.1);
+    EXPECT_LE(std::abs(off2), 0.1);
+}
+
+}} // namespace

@@ -17,20 +17,25 @@
 // 3. One rule per segment: the points of the segment's dominant polarity (dark to bright or bright
 //    to dark across it). On a thin bar, whose two sides have opposite polarities, that is always
 //    the same side, in every view.
-// 4. A weighted least-squares line through those points, refitted twice without the outliers; the
-//    segment moves onto it (its extent along the line unchanged) when the fit is spread along the
-//    segment and stays within R.
-// 5. Its support at its own pixels, as LSD tests a rectangle: samples 1 px apart along it (at most kMaxTests) in five
+// 4. A weighted least-squares line through those points, refitted twice without the outliers,
+//    kept when the points spread along the segment; the network's direction can be a few degrees
+//    off, so the line's ends may leave the search band (up to kMaxTilt R).
+// 5. The same again along that line (pass 2): profiles square to the edge, reaching only
+//    kFineReach steps either side of it, that polarity only, so that the other side of a bar or a
+//    parallel edge within R no longer takes a profile. The segment moves onto this line (onto
+//    pass 1's where this fit fails), its extent along it unchanged.
+// 6. Its support at its own pixels, as LSD tests a rectangle: samples 1 px apart along it (at most kMaxTests) in five
 //    rows (-2..2 px across), the best band of contiguous rows, a pixel aligned when its smoothed
 //    gradient is within the validation angle of the normal (either sign); -log10(NFA) with LSD's
 //    number of tests for the image's size (times the 15 bands and the 2 kSteps + 1 offsets).
 //    This, not the network's S x S input, is where an image's noise is independent from pixel to
 //    pixel: a resized image's is not, and noise resized up to the network can pass the test there.
-// 6. Width: the band across the edge where the derivative stays above half its peak (median).
-// 7. Orientation as LSD's: end points ordered so that, walking from the first to the second, the
+// 7. Width: the band across the edge where the derivative stays above half its peak (median, of
+//    pass 1's profiles, which read the whole search).
+// 8. Orientation as LSD's: end points ordered so that, walking from the first to the second, the
 //    gradient (dark to bright) points to the left in image coordinates.
-// What it reads: for each segment, the pixels of a band of width 2 R + 4 along it; never the
-// whole image. Segments are independent: they are refined in parallel.
+// What it reads: for each segment, the pixels of a band of width 2 R + 4 along it (pass 2's band,
+// narrower, lies within it but where the first fit is tilted); never the whole image. Segments are independent: they are refined in parallel.
 //
 // Tried and left out (doc/accuracy.md, "Refinement", has the numbers): end points walked along the
 // edge to where its support ends, and a thin bar refined to its centre between its two sides; both
@@ -56,6 +61,9 @@ const int kSteps = 8;              // profile steps either side of the segment (
 const double kMinEdge = 2.0;       // gray levels per px: a profile's weakest edge
 const double kMinGradient = 1.0;   // gray levels per px: weaker is the 8-bit rounding's, not an edge
 const int kRows = 5;               // rows of the support test, -2..2 px across the segment
+const double kMinSpread = 0.3;     // a fit's points span at least this fraction of the segment
+const double kMaxTilt = 2.0;       // pass 1: a fitted end at most this many search radii off
+const int kFineReach = 3;          // pass 2: steps either side of the first fit
 
 // Gray levels of an 8-bit 1-, 3- or 4-channel image (cv::cvtColor's BGR weights), bilinear at
 // continuous coordinates, edges replicated.
@@ -151,29 +159,31 @@ struct Profile
     int sign = 0;  // +1: brighter on the normal's side
 };
 
-bool profileAt(const GraySampler& g, const Frame& f, double t, const Settings& s, Profile& r)
+bool profileAt(const GraySampler& g, const Frame& f, double t, const Settings& s, int wantSign, int reach, Profile& r)
 {
     const int J = kSteps;
     // Gray levels smoothed along the segment (1 2 1 over +-1 px), then a derivative across it
     // smoothed the same way (-1 -2 0 2 1 over +-2 steps): the image's noise, not its edges, is
-    // what moves single-pixel maxima.
+    // what moves single-pixel maxima. Only the steps the search reaches are read.
+    reach = std::min(reach, J - 1);
     double level[2 * kSteps + 5], d[2 * kSteps + 1];
-    for (int j = -J - 2; j <= J + 2; j++)
+    for (int j = -reach - 3; j <= reach + 3; j++)
     {
         const double o = j * s.step;
         level[j + J + 2] = 0.25 * levelAt(g, f, t - s.unit, o) + 0.5 * levelAt(g, f, t, o) + 0.25 * levelAt(g, f, t + s.unit, o);
     }
-    for (int j = -J; j <= J; j++)
+    for (int j = -reach - 1; j <= reach + 1; j++)
     {
         const double* c = level + (j + J + 2);
         d[j + J] = (c[2] - c[-2] + 2 * (c[1] - c[-1])) / (8 * s.step);
     }
-    int best = 1;
-    for (int j = 2; j < 2 * J; j++)
-        if (std::abs(d[j]) > std::abs(d[best]))
+    // The strongest derivative (of the polarity asked for, if any) within the reach.
+    int best = J - reach;
+    for (int j = best + 1; j <= J + reach; j++)
+        if (wantSign ? d[j] * wantSign > d[best] * wantSign : std::abs(d[j]) > std::abs(d[best]))
             best = j;
     const double strength = std::abs(d[best]);
-    if (strength < kMinEdge)
+    if (strength < kMinEdge || (wantSign && d[best] * wantSign < 0))
         return false;
     const double o = (peakOffset(d, best) - J) * s.step;
     const double tangential = (levelAt(g, f, t + s.unit, o) - levelAt(g, f, t - s.unit, o)) / (2 * s.unit);
@@ -183,15 +193,16 @@ bool profileAt(const GraySampler& g, const Frame& f, double t, const Settings& s
     r.offset = o;
     r.sign = d[best] > 0 ? 1 : -1;
     r.strength = strength;
+    // The band where the derivative stays above half its peak (read as far as the reach goes).
     int lo = best, hi = best;
-    while (lo > 0 && d[lo - 1] * r.sign >= 0.5 * strength) lo--;
-    while (hi < 2 * J && d[hi + 1] * r.sign >= 0.5 * strength) hi++;
+    while (lo > J - reach - 1 && d[lo - 1] * r.sign >= 0.5 * strength) lo--;
+    while (hi < J + reach + 1 && d[hi + 1] * r.sign >= 0.5 * strength) hi++;
     r.band = (hi - lo + 1) * s.step;
     return true;
 }
 
 // The weighted least-squares line o = a + b t through the points (t, o, weight), refitted
-// without outliers; false unless enough points spread along at least half the segment.
+// without outliers; false unless enough points spread along at least kMinSpread of the segment.
 bool robustFit(const std::vector<Point3d>& pts, double len, double& a, double& b)
 {
     std::vector<char> in(pts.size(), 1);
@@ -210,7 +221,7 @@ bool robustFit(const std::vector<Point3d>& pts, double len, double& a, double& b
             n++;
         }
         const double det = sw * stt - st * st;
-        if (n < 4 || n < pts.size() / 4 || tmax - tmin < 0.5 * len || !(det > 1e-12 * sw * sw))
+        if (n < 4 || n < pts.size() / 4 || tmax - tmin < kMinSpread * len || !(det > 1e-12 * sw * sw))
             return false;
         b = (sw * sto - st * so) / det;
         a = (so - b * st) / sw;
@@ -273,6 +284,50 @@ float logNfaOf(const GraySampler& g, const Frame& f, const Settings& s)
     return float(best);
 }
 
+// The profiles of one pass along @p f (n of them, evenly spaced), their edges of polarity
+// @p wantSign (0: either) within @p reach steps of it; the points (t, offset, strength), the bands,
+// and the strength per polarity in @p weight (index 1: brighter on the normal's side).
+void profilePass(const GraySampler& g, const Frame& f, const Settings& s, int n, int wantSign, int reach,
+                 std::vector<Profile>& profiles, double weight[2])
+{
+    profiles.clear();
+    weight[0] = weight[1] = 0;
+    for (int i = 0; i < n; i++)
+    {
+        Profile pr;
+        if (!profileAt(g, f, (i + 0.5) * f.len / n, s, wantSign, reach, pr))
+            continue;
+        weight[pr.sign > 0] += pr.strength;
+        profiles.push_back(pr);
+    }
+}
+
+// The line fitted through the profiles' points of polarity @p sign, in image px, when the fit is
+// spread along the segment and its ends stay within @p maxOffset of @p f; the median band into
+// @p width.
+bool fitLine(const std::vector<Profile>& profiles, int sign, const Frame& f, double maxOffset, Vec4f& line, float& width)
+{
+    std::vector<Point3d> pts;
+    std::vector<double> bands;
+    for (const Profile& pr : profiles)
+        if (pr.sign == sign)
+        {
+            pts.push_back(Point3d(pr.t, pr.offset, pr.strength));
+            bands.push_back(pr.band);
+        }
+    double a = 0, b = 0;
+    if (!robustFit(pts, f.len, a, b) || !(std::abs(a) <= maxOffset) || !(std::abs(a + b * f.len) <= maxOffset))
+        return false;
+    const double o1 = a + b * f.len;
+    const Vec4f fitted(float(f.px(0, a)), float(f.py(0, a)), float(f.px(f.len, o1)), float(f.py(f.len, o1)));
+    if (!(Frame(fitted).len >= 2.0))
+        return false;
+    line = fitted;
+    std::nth_element(bands.begin(), bands.begin() + bands.size() / 2, bands.end());
+    width = float(bands[bands.size() / 2]);
+    return true;
+}
+
 // Refines one segment (image px): position, width, -log10(NFA), orientation. Where there is no
 // edge to move it onto it stays where it is, its support measured there and its width validation's.
 void refineOne(const GraySampler& g, Vec2d scale, const LineSegmentDetector::Params& params, double logTestsBase,
@@ -292,39 +347,27 @@ void refineOne(const GraySampler& g, Vec2d scale, const LineSegmentDetector::Par
     s.p = alignmentProbability(params.validationAngle);
     s.logTests = logTestsBase + std::log10(double(kRows * (kRows + 1) / 2)) + std::log10(2.0 * kSteps + 1);
 
+    // Pass 1, along the network's segment: the strongest aligned edge of each profile anywhere in
+    // the search, the dominant polarity's line. The network's direction can be a few degrees off
+    // the edge's, so the fitted line may leave the search band at an end (up to kMaxTilt R).
     const int n = std::max(4, int(std::min(double(kMaxSamples), f.len / (kProfileStep * s.unit))));
     std::vector<Profile> profiles;
     profiles.reserve(n);
-    double weight[2] = {0, 0};
-    for (int i = 0; i < n; i++)
-    {
-        Profile pr;
-        if (!profileAt(g, f, (i + 0.5) * f.len / n, s, pr))
-            continue;
-        weight[pr.sign > 0] += pr.strength;
-        profiles.push_back(pr);
-    }
+    double weight[2];
+    profilePass(g, f, s, n, 0, kSteps, profiles, weight);
     const int sign = weight[1] >= weight[0] ? 1 : -1;
-    std::vector<Point3d> pts;
-    std::vector<double> bands;
-    for (const Profile& pr : profiles)
-        if (pr.sign == sign)
-        {
-            pts.push_back(Point3d(pr.t, pr.offset, pr.strength));
-            bands.push_back(pr.band);
-        }
-    double a = 0, b = 0;
     Vec4f moved = seg.line;
-    if (robustFit(pts, f.len, a, b) && std::abs(a) <= s.radius && std::abs(a + b * f.len) <= s.radius)
+    if (fitLine(profiles, sign, f, kMaxTilt * s.radius, moved, seg.width))
     {
-        const double o1 = a + b * f.len;
-        const Vec4f fitted(float(f.px(0, a)), float(f.py(0, a)), float(f.px(f.len, o1)), float(f.py(f.len, o1)));
-        if (Frame(fitted).len >= 2.0)
-        {
-            moved = fitted;
-            std::nth_element(bands.begin(), bands.begin() + bands.size() / 2, bands.end());
-            seg.width = float(bands[bands.size() / 2]);
-        }
+        // Pass 2, along that line: profiles across the edge itself, only that polarity, only
+        // kFineReach steps either side. A neighbouring edge that took a profile in pass 1 (the
+        // other side of a bar, a parallel edge within the search) no longer can, and the edge's
+        // points are sampled square to it.
+        const Frame fitted(moved);
+        double unused[2];
+        float narrowWidth;
+        profilePass(g, fitted, s, n, sign, kFineReach, profiles, unused);
+        fitLine(profiles, sign, fitted, s.radius, moved, narrowWidth);
     }
     seg.line = moved;
     seg.logNfa = logNfaOf(g, Frame(moved), s);

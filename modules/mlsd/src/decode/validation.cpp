@@ -127,7 +127,8 @@ Support support(const Mat& gray, const Vec4f& line, double p, double cosTol, dou
         {
             const double o = j - kHalfBand;
             // The 2x2 gradient of pixels (x..x+1, y..y+1) sits on their common corner (x+1, y+1).
-            const int x = int(std::lround(x1 + t * ux + o * nx)) - 1, y = int(std::lround(y1 + t * uy + o * ny)) - 1;
+            // Nearest corner; cvFloor(v + 0.5), not std::lround, which is a library call per sample.
+            const int x = cvFloor(x1 + t * ux + o * nx + 0.5) - 1, y = cvFloor(y1 + t * uy + o * ny + 0.5) - 1;
             if (x < 0 || y < 0 || x >= w - 1 || y >= h - 1)
                 continue;
             valid[j]++;
