@@ -8,7 +8,7 @@ cli=$1; models=${MLSD_MODELS_DIR:-$2}; data=${MLSD_TEST_DATA_PATH:-$3}
 . "$(dirname "$0")/lib.sh"; require_data "$models/mlsd_320x320_tiny.onnx" "$data/wireframe49/images"
 out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
 images=(--images "$data/wireframe49/images" --limit 3 --pairs 1)
-form='^repeatability: pairs 3 lines/image [0-9]+\.[0-9] Rep-3 [0-9]\.[0-9]{3} Rep-5 [0-9]\.[0-9]{3} Loc-5-struct [0-9]+\.[0-9]{2} Loc-5-orth [0-9]+\.[0-9]{2} Rep-5-orth [0-9]\.[0-9]{3} shift-Rep-5 [0-9]\.[0-9]{3}$'
+form='^repeatability: pairs 3 lines/image [0-9]+\.[0-9] Rep-3 [0-9]\.[0-9]{3} Rep-5 [0-9]\.[0-9]{3} Loc-5-struct [0-9]+\.[0-9]{2} Loc-5-orth [0-9]+\.[0-9]{2} Rep-5-orth [0-9]\.[0-9]{3} shift-Rep-5 [0-9]\.[0-9]{3} shift-Rep-5-orth [0-9]\.[0-9]{3}$'
 
 # measure LABEL ARGS...: runs the mode, checks the last line's form; the line in $line.
 measure() {
@@ -40,7 +40,7 @@ for d in "${detectors[@]}"; do
     [ "$(figure lines/image | cut -d. -f1)" -gt 0 ] || fail "$label: no valid segment"
   fi
   measure "$label --identity" "${args[@]}" --identity
-  for k in Rep-3 Rep-5 Rep-5-orth shift-Rep-5; do
+  for k in Rep-3 Rep-5 Rep-5-orth shift-Rep-5 shift-Rep-5-orth; do
     [ "$(figure $k)" = 1.000 ] || fail "$label --identity: $k is $(figure $k), not 1.000"
   done
   for k in Loc-5-struct Loc-5-orth; do

@@ -17,13 +17,13 @@ row() {  # label, then mlsd_eval arguments
   local out
   out=$("$eval_cli" --repeatability --images "$data/images" --pairs 2 "$@" 2>/dev/null | tail -1) ||
     { echo "repeatability_table.sh: mlsd_eval failed for '$label'" >&2; exit 1; }
-  # out: "repeatability: pairs n lines/image v Rep-3 v Rep-5 v Loc-5-struct v Loc-5-orth v Rep-5-orth v shift-Rep-5 v"
-  read -r _ _ _ _ lines _ r3 _ r5 _ ls _ lo _ r5o _ shift <<<"$out"
-  printf '| %s | %s | %s | %s | %s | %s | %s | %s |\n' "$label" "$r3" "$r5" "$ls" "$lo" "$r5o" "$shift" "$lines"
+  # out: "repeatability: pairs n lines/image v Rep-3 v Rep-5 v Loc-5-struct v Loc-5-orth v Rep-5-orth v shift-Rep-5 v shift-Rep-5-orth v"
+  read -r _ _ _ _ lines _ r3 _ r5 _ ls _ lo _ r5o _ shift _ shifto <<<"$out"
+  printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$label" "$r3" "$r5" "$ls" "$lo" "$r5o" "$shift" "$shifto" "$lines"
 }
 
-echo "| detector | Rep-3 | Rep-5 | Loc-5 structural (px) | Loc-5 orthogonal (px) | Rep-5 orth | shift Rep-5 | lines/image |"
-echo "|---|---|---|---|---|---|---|---|"
+echo "| detector | Rep-3 | Rep-5 | Loc-5 structural (px) | Loc-5 orthogonal (px) | Rep-5 orth | shift Rep-5 | shift Rep-5 orth | lines/image |"
+echo "|---|---|---|---|---|---|---|---|---|"
 row "LSD (cv::createLineSegmentDetector defaults)" --method lsd
 row "LSD, segments >= 20 px" --method lsd --min-length 20
 row "FLD (cv::ximgproc defaults)" --method fld

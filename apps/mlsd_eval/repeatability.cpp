@@ -262,8 +262,9 @@ std::vector<Segment> detectSegments(const Detector& d, const cv::Mat& img, doubl
     return r;
 }
 
-// The segments whose both end points, mapped by @p H (detector coordinates), land inside an image
-// of @p size; mapped when @p mapped, as they are otherwise.
+// The segments whose both end points lie inside their own image of @p size and, mapped by @p H
+// (detector coordinates), inside the other (repeatability.hpp's valid region); mapped when
+// @p mapped, as they are otherwise.
 std::vector<Segment> validSegments(const std::vector<Segment>& segs, const cv::Matx33d& H, cv::Size size,
                                    double c, bool mapped)
 {
@@ -271,7 +272,9 @@ std::vector<Segment> validSegments(const std::vector<Segment>& segs, const cv::M
     for (const Segment& s : segs)
     {
         const Segment m{mapPoint(H, s.p1), mapPoint(H, s.p2)};
-        if (insideImage(m.p1, size, c) && insideImage(m.p2, size, c))
+        // Inside both views: a segment at its own view's border was cut there, as its counterpart
+        // is cut by the other view's border somewhere else.
+        if (insideImage(s.p1, size, c) && insideImage(s.p2, size, c) && insideImage(m.p1, size, c) && insideImage(m.p2, size, c))
             r.push_back(mapped ? m : s);
     }
     return r;
@@ -375,11 +378,12 @@ void printTotals(const Totals& t)
     const Matches& f = t.forward;
     const Matches& b = t.backward;
     std::printf("repeatability: pairs %zu lines/image %.1f Rep-3 %.3f Rep-5 %.3f Loc-5-struct %.2f Loc-5-orth %.2f "
-                "Rep-5-orth %.3f shift-Rep-5 %.3f\n",
+                "Rep-5-orth %.3f shift-Rep-5 %.3f shift-Rep-5-orth %.3f\n",
                 t.pairs, ratio(double(t.view1Valid), double(t.pairs)), rep(f, b, &Matches::within3),
                 rep(f, b, &Matches::within5), ratio(f.sum5 + b.sum5, double(f.within5 + b.within5)),
                 ratio(f.orthSum5 + b.orthSum5, double(f.orthWithin5 + b.orthWithin5)),
-                rep(f, b, &Matches::orthWithin5), rep(t.shiftForward, t.shiftBackward, &Matches::within5));
+                rep(f, b, &Matches::orthWithin5), rep(t.shiftForward, t.shiftBackward, &Matches::within5),
+                rep(t.shiftForward, t.shiftBackward, &Matches::orthWithin5));
 }
 
 // The random pairs of one image and its shift, added to @p t.

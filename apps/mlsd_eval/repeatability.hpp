@@ -28,11 +28,15 @@
 // detector's segments are moved by its own offset around H: with a scale or rotation, the wrong
 // offset adds a fraction of a pixel of error that belongs to the benchmark, not to the detector.
 
-// The valid region. A segment of view 1 counts when both its end points, mapped by H, lie in view
-// 2 at least 2 px inside the outermost pixel centres; a segment of view 2, mapped back by H^-1,
-// when both lie so inside view 1. The others were cut off by the other view's border, so they
-// could not be repeated. The margin also drops the edges the black border draws in view 2:
-// mapped back, they lie on view 1's border.
+// The valid region (the common region of the two views, eroded by 2 px in each). A segment
+// counts when both its end points lie at least 2 px inside the outermost pixel centres of its own
+// view and, mapped into the other view (by H, or back by H^-1), at least 2 px inside those of the
+// other. A segment cut off by either view's border cannot be repeated: the other view's border
+// cuts its counterpart elsewhere. (Testing only the other view, as this tool did until
+// 2026-12-20, counted a segment that a view's own border cuts, and not its counterpart, which
+// the other border cuts: that failed detectors whose segments run to the border, as M-LSD's are
+// clipped to it; doc/accuracy.md has both.) The margin also drops the edges the black border
+// draws in view 2: mapped back, they lie on view 1's border.
 //
 // The distances between segments a = (p1, p2) and b = (q1, q2), both in view 1's frame:
 //   structural d_s = min((|p1-q1| + |p2-q2|) / 2, (|p1-q2| + |p2-q1|) / 2);
@@ -47,12 +51,13 @@
 //     averaged. t = 3 and 5.
 //   Loc-5: the mean of those nearest distances that are <= 5 px, both directions pooled (d_s and d_o).
 //   lines/image: the mean number of valid segments of view 1 per pair.
-//   shift-Rep-5: Rep-5 (d_s) over the integer shifts.
+//   shift-Rep-5: Rep-5 (d_s) over the integer shifts; shift-Rep-5-orth: the same by d_o (those
+//     without a counterpart along their line at all are 1 - it; the rest were cut elsewhere).
 // --min-length L drops segments shorter than L image px from every detector's output, before all
 // of the above (each view's segments measured in that view).
 //
 // Stdout is one line:
-//   repeatability: pairs <n> lines/image <v> Rep-3 <v> Rep-5 <v> Loc-5-struct <v> Loc-5-orth <v> Rep-5-orth <v> shift-Rep-5 <v>
+//   repeatability: pairs <n> lines/image <v> Rep-3 <v> Rep-5 <v> Loc-5-struct <v> Loc-5-orth <v> Rep-5-orth <v> shift-Rep-5 <v> shift-Rep-5-orth <v>
 // (ratios 3 decimals, px 2, lines/image 1; "nan" where nothing was counted). Progress on stderr.
 
 #ifndef MLSD_EVAL_REPEATABILITY_HPP
