@@ -200,11 +200,12 @@ public:
         //! @{
 
         /** Refine each kept segment in the image as given, at its own resolution (default true):
-            moved onto the edge its pixels support (at every pixel along it, the strongest gradient
+            moved onto the edge its pixels support (every 2 px along it, the strongest gradient
             across it aligned with its normal, sub-pixel, within 1.5 network-input px (4 image px
             at least); a robust least-squares line through the points of its dominant polarity, so
             that a thin bar, whose two sides have opposite polarities, always gives the same
-            side), its extent along the line kept; then its width and -log10(NFA) measured at its
+            side; then the same again along that line, square to the edge and close to it), its
+            extent along the line kept; then its width and -log10(NFA) measured at its
             own pixels in the image (LSD's test on the best band of five rows along it) and, with
             #validateSegments, the segment dropped where that is not > #nfaThreshold. The network
             decides what is a line, the image where it is: the segments no longer sit up to a grid
