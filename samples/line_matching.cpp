@@ -16,8 +16,9 @@
 //   the view-1 segment (structural distance: mean end-point distance, better end-point pairing);
 // - precision = correct / matches;
 // - matching score = correct / the smaller of the two views' counts of keylines in the common
-//   region: both end points, mapped into the other view, at least 2 px inside its outermost pixel
-//   centres (mlsd_eval --repeatability's valid region).
+//   region: both end points at least 2 px inside the outermost pixel centres of their own view
+//   and, mapped into the other view, of that one (mlsd_eval --repeatability's valid region,
+//   app::inCommonRegion).
 // --output draws the correct matches of the first pair, M-LSD's above LSDDetector's.
 
 #include <opencv2/mlsd.hpp>
@@ -54,17 +55,12 @@ struct Tally
     size_t pairs = 0, keylines = 0, matches = 0, correct = 0, common = 0;
 };
 
-// KeyLines and pixels are both in LSD's convention (pixel centre at +0), as is H: no offset.
-static bool inView(const cv::Point2d& p, cv::Size size)
-{
-    return p.x >= kMargin && p.x <= size.width - 1 - kMargin && p.y >= kMargin && p.y <= size.height - 1 - kMargin;
-}
-
-// How many of @p kls land, both end points mapped by @p H, inside a view of @p size.
+// How many of @p kls (one view's) lie in the common region of the two views, H mapping into the
+// other. KeyLines and pixels are both in LSD's convention (pixel centre at +0), as is H.
 static size_t inCommonRegion(const std::vector<ld::KeyLine>& kls, const cv::Matx33d& H, cv::Size size)
 {
     return size_t(std::count_if(kls.begin(), kls.end(), [&](const ld::KeyLine& k) {
-        return inView(app::mapPoint(H, k.getStartPoint()), size) && inView(app::mapPoint(H, k.getEndPoint()), size);
+        return app::inCommonRegion(k.getStartPoint(), k.getEndPoint(), H, size, 0.0, kMargin);
     }));
 }
 

@@ -243,13 +243,6 @@ cv::Matx33d inDetectorCoordinates(const cv::Matx33d& H, double c)
     return to * H * from;
 }
 
-bool insideImage(const cv::Point2d& p, cv::Size size, double c)
-{
-    // Pixel centres span [0, W - 1] before the detector's offset c.
-    return p.x - c >= kMargin && p.x - c <= size.width - 1 - kMargin &&
-           p.y - c >= kMargin && p.y - c <= size.height - 1 - kMargin;
-}
-
 std::vector<Segment> detectSegments(const Detector& d, const cv::Mat& img, double minLength)
 {
     std::vector<Segment> r;
@@ -271,11 +264,8 @@ std::vector<Segment> validSegments(const std::vector<Segment>& segs, const cv::M
     std::vector<Segment> r;
     for (const Segment& s : segs)
     {
-        const Segment m{mapPoint(H, s.p1), mapPoint(H, s.p2)};
-        // Inside both views: a segment at its own view's border was cut there, as its counterpart
-        // is cut by the other view's border somewhere else.
-        if (insideImage(s.p1, size, c) && insideImage(s.p2, size, c) && insideImage(m.p1, size, c) && insideImage(m.p2, size, c))
-            r.push_back(mapped ? m : s);
+        if (app::inCommonRegion(s.p1, s.p2, H, size, c, kMargin))
+            r.push_back(mapped ? Segment{mapPoint(H, s.p1), mapPoint(H, s.p2)} : s);
     }
     return r;
 }
