@@ -47,7 +47,6 @@ static const char* keys =
     "{@input   | /usr/share/doc/opencv-doc/examples/data/building.jpg | an image, or a folder of images }";
 
 static const double kCorrect = 5.0;  // px, structural distance of a correct match
-static const double kMargin = 2.0;   // px inside the outermost pixel centres (common region)
 
 // Counts over pairs, for one detector.
 struct Tally
@@ -57,10 +56,10 @@ struct Tally
 
 // How many of @p kls (one view's) lie in the common region of the two views, H mapping into the
 // other. KeyLines and pixels are both in LSD's convention (pixel centre at +0), as is H.
-static size_t inCommonRegion(const std::vector<ld::KeyLine>& kls, const cv::Matx33d& H, cv::Size size)
+static size_t countInCommonRegion(const std::vector<ld::KeyLine>& kls, const cv::Matx33d& H, cv::Size size)
 {
     return size_t(std::count_if(kls.begin(), kls.end(), [&](const ld::KeyLine& k) {
-        return app::inCommonRegion(k.getStartPoint(), k.getEndPoint(), H, size, 0.0, kMargin);
+        return app::inCommonRegion(k.getStartPoint(), k.getEndPoint(), H, size, 0.0);
     }));
 }
 
@@ -152,7 +151,7 @@ int main(int argc, char** argv)
                 t.keylines += kls[0].size() + kls[1].size();
                 t.matches += matches.size();
                 t.correct += good;
-                t.common += std::min(inCommonRegion(kls[0], H, view1.size()), inCommonRegion(kls[1], back, view1.size()));
+                t.common += std::min(countInCommonRegion(kls[0], H, view1.size()), countInCommonRegion(kls[1], back, view1.size()));
                 std::printf("pair %zu %s: keylines %zu %zu matches %zu correct %zu\n", i, names[d], kls[0].size(),
                             kls[1].size(), matches.size(), good);
                 if (!output.empty() && i == 0)

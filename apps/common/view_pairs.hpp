@@ -57,18 +57,22 @@ inline double structuralDistance(const cv::Point2d& p1, const cv::Point2d& p2, c
     return std::min(cv::norm(p1 - q1) + cv::norm(p2 - q2), cv::norm(p1 - q2) + cv::norm(p2 - q1)) / 2;
 }
 
+//! px inside the outermost pixel centres of each view: the common region's erosion.
+const double kCommonRegionMargin = 2.0;
+
 //! Whether segment (p1, p2) of one view lies in the common region of the two views, eroded by
-//! @p margin px in each: both end points at least that far inside the outermost pixel centres of
-//! its own view and, mapped by @p H into the other view (of the same size), of that view too. A
-//! segment that either border cuts cannot be repeated: the other border cuts its counterpart
-//! elsewhere. @p H acts on the points' coordinates, whose pixel centres lie at +@p pixelCentre
-//! (0 for LSD's and cv::warpPerspective's, 0.5 for M-LSD's).
+//! kCommonRegionMargin in each: both end points at least that far inside the outermost pixel
+//! centres of its own view and, mapped by @p H into the other view (of the same size), of that
+//! view too. A segment that either border cuts cannot be repeated: the other border cuts its
+//! counterpart elsewhere. @p H acts on the points' coordinates, whose pixel centres lie at
+//! +@p pixelCentre (0 for LSD's and cv::warpPerspective's, 0.5 for M-LSD's).
 inline bool inCommonRegion(const cv::Point2d& p1, const cv::Point2d& p2, const cv::Matx33d& H, cv::Size size,
-                           double pixelCentre, double margin = 2.0)
+                           double pixelCentre)
 {
+    const double m = kCommonRegionMargin;
     auto inside = [&](const cv::Point2d& p) {
-        return p.x - pixelCentre >= margin && p.x - pixelCentre <= size.width - 1 - margin &&
-               p.y - pixelCentre >= margin && p.y - pixelCentre <= size.height - 1 - margin;
+        return p.x - pixelCentre >= m && p.x - pixelCentre <= size.width - 1 - m &&
+               p.y - pixelCentre >= m && p.y - pixelCentre <= size.height - 1 - m;
     };
     return inside(p1) && inside(p2) && inside(mapPoint(H, p1)) && inside(mapPoint(H, p2));
 }

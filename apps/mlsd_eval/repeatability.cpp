@@ -44,7 +44,6 @@ const char* const kSapFlags[] = {"topk", "score", "length-map", "clip", "validat
                                  "merge", "merge-angle", "merge-overlap", "refine", "aspect", "size",
                                  "predictions", "predictions-out"};
 
-const double kMargin = 2.0;                 // px inside the outermost pixel centres (valid region)
 const cv::Point2d kShift(7.0, -5.0);        // the integer-shift check
 const double kInf = std::numeric_limits<double>::infinity();
 
@@ -264,7 +263,7 @@ std::vector<Segment> validSegments(const std::vector<Segment>& segs, const cv::M
     std::vector<Segment> r;
     for (const Segment& s : segs)
     {
-        if (app::inCommonRegion(s.p1, s.p2, H, size, c, kMargin))
+        if (app::inCommonRegion(s.p1, s.p2, H, size, c))
             r.push_back(mapped ? Segment{mapPoint(H, s.p1), mapPoint(H, s.p2)} : s);
     }
     return r;

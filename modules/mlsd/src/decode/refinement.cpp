@@ -35,7 +35,8 @@
 // 8. Orientation as LSD's: end points ordered so that, walking from the first to the second, the
 //    gradient (dark to bright) points to the left in image coordinates.
 // What it reads: for each segment, the pixels of a band of width 2 R + 4 along it (pass 2's band,
-// narrower, lies within it but where the first fit is tilted); never the whole image. Segments are independent: they are refined in parallel.
+// narrower, lies within it but where the first fit is tilted); never the whole image. Segments
+// are independent: they are refined in parallel.
 //
 // Tried and left out (doc/accuracy.md, "Refinement", has the numbers): end points walked along the
 // edge to where its support ends, and a thin bar refined to its centre between its two sides; both
@@ -285,27 +286,23 @@ float logNfaOf(const GraySampler& g, const Frame& f, const Settings& s)
 }
 
 // The profiles of one pass along @p f (n of them, evenly spaced), their edges of polarity
-// @p wantSign (0: either) within @p reach steps of it; the points (t, offset, strength), the bands,
-// and the strength per polarity in @p weight (index 1: brighter on the normal's side).
+// @p wantSign (0: either) within @p reach steps of it.
 void profilePass(const GraySampler& g, const Frame& f, const Settings& s, int n, int wantSign, int reach,
-                 std::vector<Profile>& profiles, double weight[2])
+                 std::vector<Profile>& profiles)
 {
     profiles.clear();
-    weight[0] = weight[1] = 0;
     for (int i = 0; i < n; i++)
     {
         Profile pr;
-        if (!profileAt(g, f, (i + 0.5) * f.len / n, s, wantSign, reach, pr))
-            continue;
-        weight[pr.sign > 0] += pr.strength;
-        profiles.push_back(pr);
+        if (profileAt(g, f, (i + 0.5) * f.len / n, s, wantSign, reach, pr))
+            profiles.push_back(pr);
     }
 }
 
 // The line fitted through the profiles' points of polarity @p sign, in image px, when the fit is
 // spread along the segment and its ends stay within @p maxOffset of @p f; the median band into
-// @p width.
-bool fitLine(const std::vector<Profile>& profiles, int sign, const Frame& f, double maxOffset, Vec4f& line, float& width)
+// @p width where it is given.
+bool fitLine(const std::vector<Profile>& profiles, int sign, const Frame& f, double maxOffset, Vec4f& line, float* width)
 {
     std::vector<Point3d> pts;
     std::vector<double> bands;
@@ -323,8 +320,11 @@ bool fitLine(const std::vector<Profile>& profiles, int sign, const Frame& f, dou
     if (!(Frame(fitted).len >= 2.0))
         return false;
     line = fitted;
-    std::nth_element(bands.begin(), bands.begin() + bands.size() / 2, bands.end());
-    width = float(bands[bands.size() / 2]);
+    if (width)
+    {
+        std::nth_element(bands.begin(), bands.begin() + bands.size() / 2, bands.end());
+        *width = float(bands[bands.size() / 2]);
+    }
     return true;
 }
 
@@ -353,21 +353,21 @@ void refineOne(const GraySampler& g, Vec2d scale, const LineSegmentDetector::Par
     const int n = std::max(4, int(std::min(double(kMaxSamples), f.len / (kProfileStep * s.unit))));
     std::vector<Profile> profiles;
     profiles.reserve(n);
-    double weight[2];
-    profilePass(g, f, s, n, 0, kSteps, profiles, weight);
+    profilePass(g, f, s, n, 0, kSteps, profiles);
+    double weight[2] = {0, 0};  // strength per polarity (index 1: brighter on the normal's side)
+    for (const Profile& pr : profiles)
+        weight[pr.sign > 0] += pr.strength;
     const int sign = weight[1] >= weight[0] ? 1 : -1;
     Vec4f moved = seg.line;
-    if (fitLine(profiles, sign, f, kMaxTilt * s.radius, moved, seg.width))
+    if (fitLine(profiles, sign, f, kMaxTilt * s.radius, moved, &seg.width))
     {
         // Pass 2, along that line: profiles across the edge itself, only that polarity, only
         // kFineReach steps either side. A neighbouring edge that took a profile in pass 1 (the
         // other side of a bar, a parallel edge within the search) no longer can, and the edge's
         // points are sampled square to it.
         const Frame fitted(moved);
-        double unused[2];
-        float narrowWidth;
-        profilePass(g, fitted, s, n, sign, kFineReach, profiles, unused);
-        fitLine(profiles, sign, fitted, s.radius, moved, narrowWidth);
+        profilePass(g, fitted, s, n, sign, kFineReach, profiles);
+        fitLine(profiles, sign, fitted, s.radius, moved, nullptr);
     }
     seg.line = moved;
     seg.logNfa = logNfaOf(g, Frame(moved), s);
