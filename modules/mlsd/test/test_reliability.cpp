@@ -278,6 +278,50 @@ TEST(Mlsd_HostileModel, pad_with_an_unknown_mode)
     EXPECT_NE(msg.find("has mode 'coFlaant'"), std::string::npos) << msg;
 }
 
+// Regression (its input is kept in fuzz/corpus/model_loader): the constant that tf2onnx splits
+// and concatenates into the Pads' pads, holding INT64_MAX. Folding it went through a double, and
+// 2^63 cast back to int64 is undefined (UBSan stopped there); a pad no image can have, or a NaN
+// in a float one, must be refused by name.
+TEST(Mlsd_HostileModel, pads_beyond_any_image_or_not_a_number)
+{
+    for (int variant = 0; variant < 2; variant++)
+    {
+        onnx::ModelProto m = officialTiny();
+        std::string splitInput;
+        for (const auto& n : m.graph().node())
+            if (n.op_type() == "Split" && splitInput.empty()) splitInput = n.input(0);
+        ASSERT_FALSE(splitInput.empty());
+        bool changed = false;
+        for (auto& t : *m.mutable_graph()->mutable_initializer())
+        {
+            if (t.name() != splitInput || changed)
+                continue;
+            ASSERT_EQ(t.data_type(), int(onnx::TensorProto::INT64));
+            ASSERT_EQ(t.dims_size(), 1);
+            ASSERT_EQ(t.dims(0), 8);
+            std::string raw(8 * 8, '\0');
+            if (variant == 0)
+            {
+                std::vector<int64_t> v{0, 0, 0, 0, 0, std::numeric_limits<int64_t>::max(), 1, 0};
+                memcpy(&raw[0], v.data(), raw.size());
+            }
+            else
+            {
+                std::vector<float> v{0, 0, 0, 0, 0, std::numeric_limits<float>::quiet_NaN(), 1, 0};
+                raw.resize(8 * 4);
+                memcpy(&raw[0], v.data(), raw.size());
+                t.set_data_type(onnx::TensorProto::FLOAT);
+            }
+            t.set_raw_data(raw);
+            changed = true;
+        }
+        ASSERT_TRUE(changed);
+        std::string msg;
+        EXPECT_FALSE(loadsOrExplains(serialize(m), &msg)) << variant;
+        EXPECT_NE(msg.find("not a usable integer"), std::string::npos) << msg;
+    }
+}
+
 // Regression (its input is kept in fuzz/corpus/model_loader): two initializers of one name,
 // a 3x3 and a 1x1 weight; the loader checked a Conv against one and cv::dnn built it from the
 // other, and asserted at the first forward pass.

@@ -434,7 +434,8 @@ private:
                     if (parts[k] < 0 || off + size_t(parts[k]) > v.size())
                         fail(modelName, "Split node '" + n.name() + "' splits past its input");
                     *graph.add_initializer() = makeTensor(n.output(k), src.data_type(),
-                                                      std::vector<double>(v.begin() + off, v.begin() + off + parts[k]));
+                                                      std::vector<double>(v.begin() + off, v.begin() + off + parts[k]),
+                                                      modelName);
                     off += size_t(parts[k]);
                 }
                 folded = true;
@@ -451,12 +452,14 @@ private:
                     {
                         if (consts[in]->dims_size() != 1)
                             { allConst = false; break; }
+                        if (consts[in]->data_type() != type)
+                            fail(modelName, "Concat node '" + n.name() + "' joins constants of different types");
                         std::vector<double> part = tensorValues(*consts[in], modelName);
                         v.insert(v.end(), part.begin(), part.end());
                     }
                     if (allConst)
                     {
-                        *graph.add_initializer() = makeTensor(n.output(0), type, v);
+                        *graph.add_initializer() = makeTensor(n.output(0), type, v, modelName);
                         folded = true;
                     }
                 }
@@ -542,6 +545,14 @@ private:
                 bool same = ap && (ap->s() == "SAME_UPPER" || ap->s() == "SAME_LOWER");
                 if (st.size() != 2 || dl.size() != 2 || p.size() != 4 || st[0] <= 0 || st[1] <= 0)
                     continue;
+                // Pools are not checked as Conv is (checkConvolutions): a size beyond any image
+                // is not followed, rather than overflow the arithmetic below.
+                bool plausible = true;
+                for (const std::vector<int64_t>* v : {&k, &st, &dl, &p})
+                    for (int64_t x : *v)
+                        plausible = plausible && x >= 0 && x <= 4096;
+                if (!plausible)
+                    continue;
                 if (same)
                     s = std::make_pair((s.first + st[0] - 1) / st[0], (s.second + st[1] - 1) / st[1]);
                 else
@@ -552,7 +563,11 @@ private:
             {
                 std::vector<double> p = tensorValues(*consts[n.input(1)], modelName);
                 if (p.size() == 8)
-                    s = std::make_pair(s.first + int64_t(p[2] + p[6]), s.second + int64_t(p[3] + p[7]));
+                {
+                    const std::string what = "Pad node '" + n.name() + "'";
+                    s = std::make_pair(s.first + integerValue(p[2], what, modelName) + integerValue(p[6], what, modelName),
+                                       s.second + integerValue(p[3], what, modelName) + integerValue(p[7], what, modelName));
+                }
             }
             else if (op == "Resize" || op == "Upsample")
             {
@@ -560,14 +575,17 @@ private:
                 if (!sc.empty() && isConst(sc))
                 {
                     std::vector<double> f = tensorValues(*consts[sc], modelName);
+                    const std::string what = "the scales of " + op + " node '" + n.name() + "'";
                     if (f.size() == 4)
-                        s = std::make_pair(int64_t(std::floor(s.first * f[2])), int64_t(std::floor(s.second * f[3])));
+                        s = std::make_pair(integerValue(std::floor(s.first * f[2]), what, modelName),
+                                           integerValue(std::floor(s.second * f[3]), what, modelName));
                 }
                 else if (n.input_size() > 3 && isConst(n.input(3)))
                 {
                     std::vector<double> f = tensorValues(*consts[n.input(3)], modelName);
+                    const std::string what = "the sizes of " + op + " node '" + n.name() + "'";
                     if (f.size() == 4)
-                        s = std::make_pair(int64_t(f[2]), int64_t(f[3]));
+                        s = std::make_pair(integerValue(f[2], what, modelName), integerValue(f[3], what, modelName));
                 }
             }
             else if (op == "Shape" || op == "Transpose" || op == "Reshape" || op == "Flatten" || op == "Slice")
@@ -602,7 +620,8 @@ private:
                 fail(modelName, "Resize node '" + n.name() + "' has an empty input");
             // tf2onnx wrote absolute sizes for the input size it exported at; M-LSD's decoder
             // upsamples by whole factors, so anything else means the declared input was edited.
-            const int64_t targetH = int64_t(target[0]), targetW = int64_t(target[1]);
+            const std::string what = "the sizes of Resize node '" + n.name() + "'";
+            const int64_t targetH = integerValue(target[0], what, modelName), targetW = integerValue(target[1], what, modelName);
             if (targetH <= src.first || targetW <= src.second || targetH % src.first || targetW % src.second)
                 fail(modelName, "Resize node '" + n.name() + "' targets " + std::to_string(targetH) + "x" + std::to_string(targetW) +
                            " from " + std::to_string(src.first) + "x" + std::to_string(src.second) +
@@ -610,11 +629,12 @@ private:
                            "use Params::inputSize to run at another size)");
             std::string scalesName = n.name() + "/mlsd_scales";
             *graph.add_initializer() = makeTensor(scalesName, onnx::TensorProto::FLOAT,
-                                              {1.0, 1.0, target[0] / double(src.first), target[1] / double(src.second)});
+                                              {1.0, 1.0, target[0] / double(src.first), target[1] / double(src.second)},
+                                              modelName);
             if (n.input(1).empty() || !isConst(n.input(1)))
             {
                 std::string roiName = n.name() + "/mlsd_roi";
-                *graph.add_initializer() = makeTensor(roiName, onnx::TensorProto::FLOAT, {});
+                *graph.add_initializer() = makeTensor(roiName, onnx::TensorProto::FLOAT, {}, modelName);
                 n.set_input(1, roiName);
             }
             n.set_input(2, scalesName);

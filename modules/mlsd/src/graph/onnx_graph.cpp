@@ -4,7 +4,9 @@
 #include "../precomp.hpp"
 #include "onnx_graph.hpp"
 
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <unordered_set>
 
 namespace cv {
@@ -85,7 +87,28 @@ std::vector<double> tensorValues(const onnx::TensorProto& t, const std::string& 
     return v;
 }
 
-onnx::TensorProto makeTensor(const std::string& name, int dataType, const std::vector<double>& values)
+int64_t integerValue(double v, const std::string& what, const std::string& modelName)
+{
+    const double limit = double(int64_t(1) << 40);
+    if (!(v >= -limit && v <= limit))  // NaN fails too
+        fail(modelName, what + " holds " + std::to_string(v) + ", not a usable integer");
+    return int64_t(v);
+}
+
+namespace {
+template <typename T> T saturatingInteger(double x, const std::string& name, const std::string& modelName)
+{
+    if (std::isnan(x))
+        fail(modelName, "constant '" + name + "' would hold a NaN in an integer tensor");
+    // int64's max() as a double rounds up to 2^63, itself out of range: hence >=.
+    if (x >= double(std::numeric_limits<T>::max())) return std::numeric_limits<T>::max();
+    if (x <= double(std::numeric_limits<T>::min())) return std::numeric_limits<T>::min();
+    return T(x);
+}
+} // namespace
+
+onnx::TensorProto makeTensor(const std::string& name, int dataType, const std::vector<double>& values,
+                             const std::string& modelName)
 {
     onnx::TensorProto t;
     t.set_name(name);
@@ -94,8 +117,8 @@ onnx::TensorProto makeTensor(const std::string& name, int dataType, const std::v
     for (double x : values)
     {
         if (dataType == onnx::TensorProto::FLOAT) t.add_float_data(float(x));
-        else if (dataType == onnx::TensorProto::INT64) t.add_int64_data(int64_t(x));
-        else t.add_int32_data(int32_t(x));
+        else if (dataType == onnx::TensorProto::INT64) t.add_int64_data(saturatingInteger<int64_t>(x, name, modelName));
+        else t.add_int32_data(saturatingInteger<int32_t>(x, name, modelName));
     }
     return t;
 }

@@ -35,8 +35,13 @@ int64_t elementCount(const onnx::TensorProto& t, const std::string& modelName);
 //! Values of a numeric constant (float32, int64, int32) as doubles; checks that the stored data
 //! matches the declared shape.
 std::vector<double> tensorValues(const onnx::TensorProto& t, const std::string& modelName);
-//! A 1-D constant of @p dataType holding @p values.
-onnx::TensorProto makeTensor(const std::string& name, int dataType, const std::vector<double>& values);
+//! A constant's value used as a size, pad or index: fails, naming @p what, when it is not finite or
+//! beyond +-2^40 (no M-LSD graph comes near; a cast of such a double to an integer is undefined).
+int64_t integerValue(double v, const std::string& what, const std::string& modelName);
+//! A 1-D constant of @p dataType holding @p values. Integer types saturate (INT64_MAX, Slice's
+//! "to the end", comes back as 2^63 from a double); a NaN for an integer type fails.
+onnx::TensorProto makeTensor(const std::string& name, int dataType, const std::vector<double>& values,
+                             const std::string& modelName);
 //! A value's declared dimensions, -1 for symbolic ones; empty when it declares no shape.
 std::vector<int64_t> tensorShape(const onnx::ValueInfoProto& vi);
 void setTensorShape(onnx::ValueInfoProto& vi, const std::vector<int64_t>& dims);

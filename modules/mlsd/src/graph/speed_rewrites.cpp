@@ -76,7 +76,9 @@ int padIntoConvolution(onnx::GraphProto& graph, const std::string& modelName)
         const std::vector<double> pads = tensorValues(*consts[n.input(1)], modelName);  // NCHW begins, then ends
         if (pads.size() != 8)
             continue;
-        const std::vector<int64_t> spatial = {int64_t(pads[2]), int64_t(pads[3]), int64_t(pads[6]), int64_t(pads[7])};
+        const std::string what = "Pad node '" + n.name() + "'";
+        const std::vector<int64_t> spatial = {integerValue(pads[2], what, modelName), integerValue(pads[3], what, modelName),
+                                              integerValue(pads[6], what, modelName), integerValue(pads[7], what, modelName)};
         std::vector<onnx::NodeProto*> users = consumers(graph, n.output(0));
         const bool isOutput = isGraphOutput(graph, n.output(0));
         if (pads[0] || pads[1] || pads[4] || pads[5] || users.size() != 1 || isOutput ||
