@@ -160,10 +160,18 @@ struct Profile
     int sign = 0;  // +1: brighter on the normal's side
 };
 
-bool profileAt(const GraySampler& g, const Frame& f, double t, const Settings& s, int wantSign, int reach, Profile& r)
+// The gray levels across the segment at one position along it, at the steps j * step for
+// j = -kSteps - 3 .. kSteps + 3 (index j + kSteps + 3); only those a profile reads are set.
+typedef double Column[2 * kSteps + 7];
+
+// The profile at @p t, its levels smoothed over t - h, t, t + h. @p left holds the levels at
+// t - h, already read (by the previous profile, as its right) when @p haveLeft; @p right receives
+// those at t + h.
+bool profileAt(const GraySampler& g, const Frame& f, double t, double h, const Settings& s, int wantSign, int reach,
+               Column& left, bool haveLeft, Column& right, Profile& r)
 {
     const int J = kSteps;
-    // Gray levels smoothed along the segment (1 2 1 over +-1 px), then a derivative across it
+    // Gray levels smoothed along the segment (1 2 1 over +-h), then a derivative across it
     // smoothed the same way (-1 -2 0 2 1 over +-2 steps): the image's noise, not its edges, is
     // what moves single-pixel maxima. Only the steps the search reaches are read.
     reach = std::min(reach, J - 1);
@@ -171,7 +179,10 @@ bool profileAt(const GraySampler& g, const Frame& f, double t, const Settings& s
     for (int j = -reach - 3; j <= reach + 3; j++)
     {
         const double o = j * s.step;
-        level[j + J + 2] = 0.25 * levelAt(g, f, t - s.unit, o) + 0.5 * levelAt(g, f, t, o) + 0.25 * levelAt(g, f, t + s.unit, o);
+        if (!haveLeft)
+            left[j + J + 3] = levelAt(g, f, t - h, o);
+        right[j + J + 3] = levelAt(g, f, t + h, o);
+        level[j + J + 2] = 0.25 * left[j + J + 3] + 0.5 * levelAt(g, f, t, o) + 0.25 * right[j + J + 3];
     }
     for (int j = -reach - 1; j <= reach + 1; j++)
     {
@@ -240,33 +251,52 @@ bool robustFit(const std::vector<Point3d>& pts, double len, double& a, double& b
     return true;
 }
 
-// -log10(NFA) of the best band of rows along the segment (step 5 above).
+// -log10(NFA) of the best band of rows along the segment (step 6 above).
 float logNfaOf(const GraySampler& g, const Frame& f, const Settings& s)
 {
     const int n = std::max(1, int(std::min(f.len / s.unit, double(kMaxTests))));
     const double step = f.len / n;
+    // Along the segment the neighbourhood reaches h = step (about a unit) either side, so that
+    // consecutive positions share two of their three columns of levels; positions far more than
+    // a unit apart (a segment longer than kMaxTests units) read their own, a unit either side.
+    const bool slide = step <= 1.5 * s.unit;
+    const double h = slide ? step : s.unit;
     int valid[kRows] = {0}, aligned[kRows] = {0};
+    // Per row the derivatives across (along n) and along (u) the segment, each smoothed across
+    // the other direction (3x3 Sobel weights, in the segment's frame: steps of one unit across,
+    // of h along, the derivative along scaled to a unit). The rows' neighbourhoods overlap: the
+    // levels at t - h, t, t + h on the kRows + 2 offsets across are read once, v[(col + a) % 3]
+    // holding those at t + (a - 1) h.
+    double v[3][kRows + 2];
+    int col = 0;
+    const auto readColumn = [&](double* c, double t) {
+        for (int k = 0; k < kRows + 2; k++)
+            c[k] = levelAt(g, f, t, (k - kRows / 2 - 1) * s.unit);
+    };
     for (int i = 0; i < n; i++)
     {
         const double t = (i + 0.5) * step;
-        // Per row the derivatives across (along n) and along (u) the segment, each smoothed
-        // across the other direction (3x3 Sobel weights, steps of one unit, in the segment's
-        // frame). The rows' neighbourhoods overlap: the levels at t - unit, t, t + unit on the
-        // kRows + 2 offsets across are read once.
-        double v[3][kRows + 2];
-        for (int a = 0; a < 3; a++)
-            for (int k = 0; k < kRows + 2; k++)
-                v[a][k] = levelAt(g, f, t + (a - 1) * s.unit, (k - kRows / 2 - 1) * s.unit);
+        if (i == 0 || !slide)
+            for (int a = 0; a < 3; a++)
+                readColumn(v[a], t + (a - 1) * h);
+        else
+        {
+            col = (col + 1) % 3;
+            readColumn(v[(col + 2) % 3], t + h);
+        }
+        const double* l0 = v[col];
+        const double* c0 = v[(col + 1) % 3];
+        const double* r0 = v[(col + 2) % 3];
         for (int row = 0; row < kRows; row++)
         {
             const double o = (row - kRows / 2) * s.unit;
             if (!g.inside(f.px(t, o), f.py(t, o)))
                 continue;
-            const double* l = v[0] + row;  // v[a][row + b]: offset (b - 1) units from this row's
-            const double* c = v[1] + row;
-            const double* r = v[2] + row;
+            const double* l = l0 + row;  // l[b]: offset (b - 1) units from this row's, at t - h
+            const double* c = c0 + row;
+            const double* r = r0 + row;
             const double across = (l[2] - l[0] + 2 * (c[2] - c[0]) + r[2] - r[0]) / 8;
-            const double along = (r[0] - l[0] + 2 * (r[1] - l[1]) + r[2] - l[2]) / 8;
+            const double along = (r[0] - l[0] + 2 * (r[1] - l[1]) + r[2] - l[2]) / 8 * (s.unit / h);
             valid[row]++;
             aligned[row] += std::abs(across) >= kMinGradient && std::abs(along) <= std::abs(across) * s.tanTolerance;
         }
@@ -291,10 +321,19 @@ void profilePass(const GraySampler& g, const Frame& f, const Settings& s, int n,
                  std::vector<Profile>& profiles)
 {
     profiles.clear();
+    // Each profile smoothed over half the spacing (about a unit) either side: its levels at t + h
+    // are then the next one's at t - h, read once. Profiles far more than two units apart (the
+    // shortest and the longest segments) are smoothed over a unit and read their own.
+    const double spacing = f.len / n;
+    const bool share = spacing <= 3 * s.unit;
+    const double h = share ? 0.5 * spacing : s.unit;
+    Column columns[2];
     for (int i = 0; i < n; i++)
     {
         Profile pr;
-        if (profileAt(g, f, (i + 0.5) * f.len / n, s, wantSign, reach, pr))
+        Column& left = columns[i % 2];
+        Column& right = columns[(i + 1) % 2];
+        if (profileAt(g, f, (i + 0.5) * spacing, h, s, wantSign, reach, left, share && i > 0, right, pr))
             profiles.push_back(pr);
     }
 }

@@ -115,6 +115,7 @@ Support support(const Mat& gray, const Vec4f& line, double p, double cosTol, dou
     if (!(len >= 1.0) || len > 4.0 * (w + h))
         return r;
     const double ux = dx / len, uy = dy / len, nx = -uy, ny = ux;
+    const double cos2Tol = cosTol * cosTol;
     const int steps = int(len);
     int valid[kRows] = {0};
     std::vector<int> aligned[kRows];
@@ -139,9 +140,12 @@ Support support(const Mat& gray, const Vec4f& line, double p, double cosTol, dou
             const float* r1 = r0 + w;
             const double c1 = double(r1[1]) - r0[0], c2 = double(r0[1]) - r1[0];
             const double gx = 0.5 * (c1 + c2), gy = 0.5 * (c1 - c2);
-            const double norm = std::sqrt(gx * gx + gy * gy);
-            if (norm > kMinGradient && std::abs(gx * nx + gy * ny) >= norm * cosTol)
+            // Compared squared: the square root, whose latency the test would wait for, is
+            // taken only for the aligned pixels' weights.
+            const double norm2 = gx * gx + gy * gy, dot = gx * nx + gy * ny;
+            if (norm2 > kMinGradient * kMinGradient && dot * dot >= norm2 * cos2Tol)
             {
+                const double norm = std::sqrt(norm2);
                 aligned[j].push_back(cell);
                 // Where the gradient actually is, across the segment: the corner's offset.
                 const double oc = (x + 1 - x1) * nx + (y + 1 - y1) * ny;
