@@ -22,6 +22,7 @@
 #include "../precomp.hpp"
 
 #include <limits>
+#include <numeric>
 
 namespace cv {
 namespace mlsd {
@@ -102,7 +103,10 @@ struct Support
 
 // The best rectangle along @p line (in @p gray's pixels), and the line that the aligned pixels of
 // the band fit. Cells set in @p used (a previous segment's support) count as not aligned.
-Support support(const Mat& gray, const Vec4f& line, double p, double cosTol, double logTests, const Mat& used)
+// @p scratch holds the band's aligned cells while it is measured (kept by the caller, so that the
+// bands of every candidate and pass reuse one allocation).
+Support support(const Mat& gray, const Vec4f& line, double p, double cosTol, double logTests, const Mat& used,
+                std::vector<int>& scratch)
 {
     const int w = gray.cols, h = gray.rows;
     const float* g = gray.ptr<float>();
@@ -117,8 +121,11 @@ Support support(const Mat& gray, const Vec4f& line, double p, double cosTol, dou
     const double ux = dx / len, uy = dy / len, nx = -uy, ny = ux;
     const double cos2Tol = cosTol * cosTol;
     const int steps = int(len);
-    int valid[kRows] = {0};
-    std::vector<int> aligned[kRows];
+    int valid[kRows] = {0}, count[kRows] = {0};
+    // Row j's aligned cells at aligned[j * steps], count[j] of them.
+    if (scratch.size() < size_t(kRows) * steps)
+        scratch.resize(size_t(kRows) * steps);
+    int* aligned = scratch.data();
     // The weighted fit's sums over the band (weight = gradient norm): w, w t, w o, w t t, w t o.
     double sums[5] = {0, 0, 0, 0, 0};
     for (int i = 0; i < steps; i++)
@@ -146,7 +153,7 @@ Support support(const Mat& gray, const Vec4f& line, double p, double cosTol, dou
             if (norm2 > kMinGradient * kMinGradient && dot * dot >= norm2 * cos2Tol)
             {
                 const double norm = std::sqrt(norm2);
-                aligned[j].push_back(cell);
+                aligned[size_t(j) * steps + count[j]++] = cell;
                 // Where the gradient actually is, across the segment: the corner's offset.
                 const double oc = (x + 1 - x1) * nx + (y + 1 - y1) * ny;
                 sums[0] += norm; sums[1] += norm * t; sums[2] += norm * oc; sums[3] += norm * t * t; sums[4] += norm * t * oc;
@@ -160,7 +167,7 @@ Support support(const Mat& gray, const Vec4f& line, double p, double cosTol, dou
         for (int j1 = j0; j1 < kRows; j1++)
         {
             n += valid[j1];
-            k += int(aligned[j1].size());
+            k += count[j1];
             if (!(k > n * p))
                 continue;  // the tail is about 1/2 or more: never meaningful, never the best
             // The tail is at least P[X = k] >= exp(-n D(k/n || p)) / (n + 1) (the method of
@@ -179,8 +186,12 @@ Support support(const Mat& gray, const Vec4f& line, double p, double cosTol, dou
             }
         }
     }
-    for (int j = 0; best0 >= 0 && j < kRows; j++)
-        r.pixels.insert(r.pixels.end(), aligned[j].begin(), aligned[j].end());
+    if (best0 >= 0)
+    {
+        r.pixels.reserve(size_t(std::accumulate(count, count + kRows, 0)));
+        for (int j = 0; j < kRows; j++)
+            r.pixels.insert(r.pixels.end(), aligned + size_t(j) * steps, aligned + size_t(j) * steps + count[j]);
+    }
     const double det = sums[0] * sums[3] - sums[1] * sums[1];
     // A fit needs aligned pixels spread along the segment, not a blob at one place.
     if (sums[0] > 0 && det > 1e-9 * sums[0] * sums[0] * len * len)
@@ -209,9 +220,10 @@ void validateSegments(const Mat& gray, std::vector<Segment>& segments, const Lin
     if (drop)
         used = Mat::zeros(gray.rows - 1, gray.cols - 1, CV_8U);
     std::vector<Segment> kept;
+    std::vector<int> scratch;
     for (Segment& s : segments)
     {
-        Support a = support(gray, s.line, p, cosTol, logTests, used);
+        Support a = support(gray, s.line, p, cosTol, logTests, used, scratch);
         // Move the segment onto the line its aligned pixels fit (its extent unchanged), twice, as
         // the first move brings pixels into the band that it did not see; a move is kept only
         // where the image supports the moved segment at least as well.
@@ -224,7 +236,7 @@ void validateSegments(const Mat& gray, std::vector<Segment>& segments, const Lin
             if (!(std::abs(o0) <= kHalfBand && std::abs(o1) <= kHalfBand))
                 break;
             const Vec4f moved(float(l[0] + o0 * nx), float(l[1] + o0 * ny), float(l[2] + o1 * nx), float(l[3] + o1 * ny));
-            Support b = support(gray, moved, p, cosTol, logTests, used);
+            Support b = support(gray, moved, p, cosTol, logTests, used, scratch);
             if (!(pass == 0 ? b.logNfa > a.logNfa : b.logNfa >= a.logNfa))
                 break;
             s.line = moved;
