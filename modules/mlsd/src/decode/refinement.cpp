@@ -79,6 +79,8 @@ public:
             cvtColor(image, gray, image.channels() == 3 ? COLOR_BGR2GRAY : COLOR_BGRA2GRAY);
         img = gray.empty() ? image : gray;
         cn = img.channels();
+        data = img.ptr<uchar>();
+        step = img.step[0];
     }
 
     bool inside(double x, double y) const { return x >= 0 && y >= 0 && x <= w && y <= h; }
@@ -89,22 +91,32 @@ public:
     {
         const double fx = std::min(std::max(x - 0.5, 0.0), double(w - 1));
         const double fy = std::min(std::max(y - 0.5, 0.0), double(h - 1));
-        const int x0 = std::min(int(fx), w - 1), y0 = std::min(int(fy), h - 1);
-        const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
+        const int x0 = int(fx), y0 = int(fy);  // in [0, w - 1] and [0, h - 1] by the clamps
+        const int x1 = x0 + (x0 < w - 1), y1 = y0 + (y0 < h - 1);
         const double ax = fx - x0, ay = fy - y0;
-        const double top = (1 - ax) * pixel(x0, y0) + ax * pixel(x1, y0);
-        const double bottom = (1 - ax) * pixel(x0, y1) + ax * pixel(x1, y1);
+        const uchar* r0 = data + size_t(y0) * step;
+        const uchar* r1 = data + size_t(y1) * step;
+        double p00, p01, p10, p11;
+        if (cn == 1)
+        {
+            p00 = r0[x0]; p01 = r0[x1]; p10 = r1[x0]; p11 = r1[x1];
+        }
+        else
+        {
+            p00 = bgrGray(r0 + size_t(x0) * cn); p01 = bgrGray(r0 + size_t(x1) * cn);
+            p10 = bgrGray(r1 + size_t(x0) * cn); p11 = bgrGray(r1 + size_t(x1) * cn);
+        }
+        const double top = (1 - ax) * p00 + ax * p01;
+        const double bottom = (1 - ax) * p10 + ax * p11;
         return (1 - ay) * top + ay * bottom;
     }
 
 private:
-    double pixel(int x, int y) const
-    {
-        const uchar* p = img.ptr<uchar>(y) + size_t(x) * cn;
-        return cn == 1 ? p[0] : 0.114 * p[0] + 0.587 * p[1] + 0.299 * p[2];
-    }
+    static double bgrGray(const uchar* p) { return 0.114 * p[0] + 0.587 * p[1] + 0.299 * p[2]; }
 
     Mat img, gray;
+    const uchar* data;
+    size_t step;
     int cn;
     const int w, h;
 };
