@@ -361,7 +361,8 @@ bool fitLine(const std::vector<Profile>& profiles, int sign, const Frame& f, dou
         if (pr.sign == sign)
         {
             pts.push_back(Point3d(pr.t, pr.offset, pr.strength));
-            bands.push_back(pr.band);
+            if (width)
+                bands.push_back(pr.band);
         }
     double a = 0, b = 0;
     if (!robustFit(pts, f.len, a, b) || !(std::abs(a) <= maxOffset) || !(std::abs(a + b * f.len) <= maxOffset))
