@@ -158,20 +158,22 @@ float finished(const ConvCase& c, float v, float x)
 }
 
 // Case @p c on random input (reaching the clip of a Clip6; never negative with @p nonNegative,
-// as a ReLU's output): cv::dnn's own convolution and the routed layer with the reduced
-// @p precision, for the tests of INT16, INT8 and BF16.
+// as a ReLU's output, but for -1 at @p negativeAt where that is >= 0): cv::dnn's own convolution
+// and the routed layer with the reduced @p precision, for the tests of INT16, INT8 and BF16.
 struct ReducedRun
 {
     onnx::ModelProto stock;
     Mat input, ref, got;
 };
 
-ReducedRun runReduced(const ConvCase& c, int precision, bool nonNegative = false)
+ReducedRun runReduced(const ConvCase& c, int precision, bool nonNegative = false, int negativeAt = -1)
 {
     ReducedRun r;
     r.input.create(std::vector<int>{1, c.cin, c.h, c.w}, CV_32F);
     const float range = c.activation == "Clip6" ? 30.f : 3.f;
     randu(r.input, nonNegative ? 0.f : -range, range);
+    if (negativeAt >= 0 && size_t(negativeAt) < r.input.total())
+        r.input.ptr<float>()[negativeAt] = -1.f;
     r.stock = convModel(c);
     r.ref = forward(r.stock, r.input);
     onnx::ModelProto routed = r.stock;
@@ -183,23 +185,23 @@ ReducedRun runReduced(const ConvCase& c, int precision, bool nonNegative = false
     return r;
 }
 
-// INT8's clipping point of @p x (all >= 0) with largest value @p hi, as
-// fast_convolution_layer.cpp documents it: the 99.99th percentile of every 16th value of each
-// chunk of 2^16, in 4096 bins over [0, hi], the bin's upper edge.
-double int8ClipPoint(const float* x, size_t total, double hi)
+// INT8's clipping point of @p x (all >= 0), as fast_convolution_layer.cpp documents it: of a
+// sample, the first 64 values of every 1024, the 99.99th percentile in 4096 bins over [0, the
+// sample's largest], the bin's upper edge. A histogram here, as the documentation puts it; the
+// layer finds the same bin from the sample's largest values.
+double int8ClipPoint(const float* x, size_t total)
 {
+    std::vector<float> sample;
+    for (size_t start = 0; start < total; start += 1024)
+        for (size_t i = start; i < std::min(total, start + 64); i++)
+            sample.push_back(x[i]);
+    const double hi = *std::max_element(sample.begin(), sample.end());
     const int bins = 4096;
-    const size_t chunk = size_t(1) << 16;
     std::vector<int64_t> histogram(bins, 0);
-    int64_t sampled = 0;
     const float toBin = float(bins / hi);
-    for (size_t start = 0; start < total; start += chunk)
-        for (size_t i = start; i < std::min(total, start + chunk); i += 16)
-        {
-            histogram[std::min(bins - 1, std::max(0, int(x[i] * toBin)))]++;
-            sampled++;
-        }
-    const int64_t below = int64_t(std::ceil(0.9999 * double(sampled)));
+    for (float v : sample)
+        histogram[std::min(bins - 1, std::max(0, int(v * toBin)))]++;
+    const int64_t below = int64_t(std::ceil(0.9999 * double(sample.size())));
     int64_t seen = 0;
     for (int b = 0; b < bins; b++)
         if ((seen += histogram[b]) >= below)
@@ -219,7 +221,7 @@ Mat integerEmulation(const ConvCase& c, const ReducedRun& run, int xLow, int xHi
     const std::vector<float> w = initializer(run.stock, "w"), b = initializer(run.stock, "b");
     double lo = 0, hi = 0;
     cv::minMaxIdx(input.reshape(1, 1), &lo, &hi);
-    const double range = xLow == 0 ? int8ClipPoint(input.ptr<float>(), input.total(), hi) : std::max(-lo, hi);
+    const double range = xLow == 0 ? int8ClipPoint(input.ptr<float>(), input.total()) : std::max(-lo, hi);
     const float sx = float(range / xHigh), inv = 1.f / sx;
     std::vector<int> xq(input.total());
     for (size_t i = 0; i < xq.size(); i++)
@@ -314,6 +316,15 @@ TEST_P(Mlsd_FastConvolution, int8_matches_its_quantisation_and_cv_dnn)
     const ReducedRun signedInt16 = runReduced(c, cv::mlsd::LineSegmentDetector::PRECISION_INT16);
     ASSERT_FALSE(HasFailure());
     EXPECT_EQ(cv::norm(signedInt8.got, signedInt16.got, NORM_INF), 0.0) << c << ": a signed input runs INT16";
+
+    // One negative value where the clipping point's sample does not look (value 100 of the first
+    // 1024: past the first 64): the quantisation sees it, and the pass runs INT16.
+    theRNG().state = 2025;
+    const ReducedRun hiddenInt8 = runReduced(c, cv::mlsd::LineSegmentDetector::PRECISION_INT8, true, 100);
+    theRNG().state = 2025;
+    const ReducedRun hiddenInt16 = runReduced(c, cv::mlsd::LineSegmentDetector::PRECISION_INT16, true, 100);
+    ASSERT_FALSE(HasFailure());
+    EXPECT_EQ(cv::norm(hiddenInt8.got, hiddenInt16.got, NORM_INF), 0.0) << c << ": one negative value outside the sample runs INT16";
 }
 
 // bfloat16 as the BF16 kernel rounds (to nearest even), back in a float.

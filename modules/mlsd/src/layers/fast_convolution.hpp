@@ -15,6 +15,7 @@
 #ifndef OPENCV_MLSD_FAST_CONVOLUTION_HPP
 #define OPENCV_MLSD_FAST_CONVOLUTION_HPP
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -229,6 +230,7 @@ struct QuantizeJob
     float invScale;        //!< 1 / the input's scale
     int low, high;         //!< quantised values are saturated to [low, high] (no zero point: 0 is 0)
     uint32_t* output;
+    std::atomic<int>* negative;  //!< set to 1 where an input below 0 is met (may be null)
 };
 
 //! One integer kernel: INT16 (vpdpwssd on 2 x s16) or INT8 (vpdpbusd on 4 x u8 inputs and

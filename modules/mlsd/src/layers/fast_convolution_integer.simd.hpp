@@ -170,6 +170,8 @@ void quantize(const QuantizeJob& j, int wordBegin, int wordEnd)
     const __m512 inv = _mm512_set1_ps(j.invScale);
     const __m512i hi = _mm512_set1_epi32(j.high), lo = _mm512_set1_epi32(j.low), field = _mm512_set1_epi32(int((1u << bits) - 1));
     const int H = j.height, W = j.width, d = j.dilation;
+    const __m512 zero = _mm512_setzero_ps();
+    __mmask16 negative = 0;
     for (int wd = wordBegin; wd < wordEnd; wd++)
     {
         uint32_t* plane = j.output + size_t(wd) * j.planeStride;
@@ -194,6 +196,7 @@ void quantize(const QuantizeJob& j, int wordBegin, int wordEnd)
                     if (!ch[i])
                         continue;
                     const __m512 f = _mm512_maskz_loadu_ps(mask, ch[i] + size_t(y) * W + x);
+                    negative |= _mm512_cmp_ps_mask(f, zero, _CMP_LT_OQ);
                     __m512i v = _mm512_cvtps_epi32(_mm512_mul_ps(f, inv));
                     v = _mm512_and_si512(_mm512_min_epi32(_mm512_max_epi32(v, lo), hi), field);
                     word = _mm512_or_si512(word, _mm512_slli_epi32(v, bits * i));
@@ -202,6 +205,8 @@ void quantize(const QuantizeJob& j, int wordBegin, int wordEnd)
             }
         }
     }
+    if (negative && j.negative)
+        j.negative->store(1, std::memory_order_relaxed);
 }
 
 // The smallest and largest x of x[0, n) (0 and 0 where there is none but NaNs); NaNs do not count.

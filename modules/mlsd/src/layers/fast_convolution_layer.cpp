@@ -25,6 +25,8 @@
 #include <opencv2/dnn/layer.details.hpp>
 #include <opencv2/dnn/shape_utils.hpp>
 
+#include <atomic>
+#include <cfloat>
 #include <climits>
 #include <cstring>
 #include <mutex>
@@ -352,51 +354,120 @@ public:
         scaleNow.assign(iw.scale.size(), 0.f);
     }
 
-    // INT8's inputs are clipped at their kInt8ClipQuantile, estimated from every
-    // kInt8ClipStride-th value in kInt8ClipBins bins over [0, largest]: at the largest value the
-    // 255 steps are too coarse for the bulk of a ReLU's outputs, and the few values clipped
-    // cost less (doc/performance.md, "Reduced precision: PRECISION_INT8", has both measured).
+    // INT8's inputs are clipped at their kInt8ClipQuantile, estimated from a sample of them in
+    // kInt8ClipBins bins over [0, the sample's largest]: at the largest value the 255 steps are
+    // too coarse for the bulk of a ReLU's outputs, and the few values clipped cost less
+    // (doc/performance.md, "Reduced precision: PRECISION_INT8", has both measured). The sample is
+    // a 16th of the values, in blocks of kInt8SampleBlock contiguous ones, one per
+    // kInt8SampleSpan: it reads a 16th of the tensor, where every 16th value would read all of it.
     static constexpr double kInt8ClipQuantile = 0.9999;
-    static const int kInt8ClipStride = 16, kInt8ClipBins = 4096;
+    static const int kInt8ClipBins = 4096, kInt8SampleBlock = 64, kInt8SampleSpan = 16 * kInt8SampleBlock;
 
-    // The clipping point of @p total values >= 0 (NaNs left out) whose largest is @p hi: per chunk
-    // of @p chunk values a histogram of the sample, in parallel; integer counts, so the same
-    // result whatever the split.
-    double clippedRange(const float* in, size_t total, size_t chunk, double hi) const
+    struct Int8Sample
     {
-        if (!(hi > 0 && hi < 1e30))
-            return hi;
-        const int chunks = int((total + chunk - 1) / chunk), bins = kInt8ClipBins;
-        std::vector<int> counts(size_t(chunks) * bins, 0);
-        const float toBin = float(bins / hi);
-        parallel_for_(Range(0, chunks), [&](const Range& r) {
-            for (int k = r.start; k < r.end; k++)
+        float lo = 0.f, hi = 0.f;  // the sample's smallest and largest number (0 and 0 where none), NaNs left out
+        double clip = 0;           // its clipping point where lo >= 0 and 0 < hi < 1e30, else hi
+    };
+
+    // The sample of @p total values: its range and its clipping point, the upper edge of the bin
+    // that holds the sample's ceil(kInt8ClipQuantile n)-th smallest of its n numbers. That bin is
+    // the one where a histogram of the sample would reach that count; it is found from the few
+    // largest numbers alone, kept per stripe of blocks in parallel: the same whatever the split.
+    Int8Sample int8Sample(const float* in, size_t total) const
+    {
+        const size_t blocks = (total + kInt8SampleSpan - 1) / kInt8SampleSpan;
+        const size_t size = (blocks - 1) * kInt8SampleBlock + std::min<size_t>(kInt8SampleBlock, total - (blocks - 1) * kInt8SampleSpan);
+        // At most this many numbers lie above the one sought (n <= size).
+        const size_t keep = size - size_t(std::ceil(kInt8ClipQuantile * double(size))) + 1;
+        const int stripes = int(std::min<size_t>(blocks, size_t(4 * std::max(1, getNumThreads()))));
+        struct Stripe
+        {
+            float lo = FLT_MAX, hi = -FLT_MAX;
+            size_t numbers = 0;
+            std::vector<float> top;  // the largest numbers (up to keep), a min-heap
+        };
+        std::vector<Stripe> parts(stripes);
+        parallel_for_(Range(0, stripes), [&](const Range& rs) {
+            for (int k = rs.start; k < rs.end; k++)
             {
-                int* h = counts.data() + size_t(k) * bins;
-                const float* x = in + size_t(k) * chunk;
-                const size_t n = std::min(chunk, total - size_t(k) * chunk);
-                for (size_t i = 0; i < n; i += kInt8ClipStride)
-                    if (x[i] == x[i])
-                        h[std::min(bins - 1, std::max(0, int(x[i] * toBin)))]++;
+                float lo = FLT_MAX, hi = -FLT_MAX;
+                size_t numbers = 0;
+                std::vector<float> top;
+                top.reserve(keep);
+                const size_t b1 = blocks * (k + 1) / stripes;
+                for (size_t b = blocks * k / stripes; b < b1; b++)
+                {
+                    const float* x = in + b * kInt8SampleSpan;
+                    const int n = int(std::min<size_t>(kInt8SampleBlock, total - b * kInt8SampleSpan));
+#if defined(__GNUC__)
+                    if (b + 4 < b1)
+                        __builtin_prefetch(x + 4 * kInt8SampleSpan);
+#endif
+                    // The block's range (NaNs left out) and its NaNs, then its numbers above the
+                    // kept ones, if any.
+                    float blo, bhi;
+                    int nans = 0;
+                    for (int i = 0; i < n; i++)
+                        nans += x[i] != x[i];
+                    int16Weights.kernel.range(x, size_t(n), blo, bhi);
+                    if (nans == n)
+                        continue;
+                    numbers += size_t(n - nans);
+                    lo = std::min(lo, blo);
+                    hi = std::max(hi, bhi);
+                    if (top.size() == keep && !(bhi > top.front()))
+                        continue;
+                    for (int i = 0; i < n; i++)
+                    {
+                        const float v = x[i];
+                        if (!(v == v))
+                            continue;
+                        if (top.size() < keep)
+                        {
+                            top.push_back(v);
+                            std::push_heap(top.begin(), top.end(), std::greater<float>());
+                        }
+                        else if (v > top.front())
+                        {
+                            std::pop_heap(top.begin(), top.end(), std::greater<float>());
+                            top.back() = v;
+                            std::push_heap(top.begin(), top.end(), std::greater<float>());
+                        }
+                    }
+                }
+                parts[k].lo = lo;
+                parts[k].hi = hi;
+                parts[k].numbers = numbers;
+                parts[k].top.swap(top);
             }
         });
-        std::vector<int64> histogram(bins, 0);
-        int64 sampled = 0;
-        for (int k = 0; k < chunks; k++)
-            for (int b = 0; b < bins; b++)
-            {
-                histogram[b] += counts[size_t(k) * bins + b];
-                sampled += counts[size_t(k) * bins + b];
-            }
-        const int64 below = int64(std::ceil(kInt8ClipQuantile * double(sampled)));
-        int64 seen = 0;
-        for (int b = 0; b < bins; b++)
+        Int8Sample r;
+        size_t numbers = 0;
+        std::vector<float> top;
+        r.lo = FLT_MAX;
+        r.hi = -FLT_MAX;
+        for (const Stripe& st : parts)
         {
-            seen += histogram[b];
-            if (seen >= below)
-                return hi * (b + 1) / bins;
+            numbers += st.numbers;
+            r.lo = std::min(r.lo, st.lo);
+            r.hi = std::max(r.hi, st.hi);
+            top.insert(top.end(), st.top.begin(), st.top.end());
         }
-        return hi;
+        if (numbers == 0)
+            r.lo = r.hi = 0.f;
+        r.clip = r.hi;
+        if (r.lo < 0 || !(r.hi > 0 && r.hi < 1e30))
+            return r;
+        // The sought number is the (numbers - below + 1)-th largest, among the kept ones.
+        const size_t below = size_t(std::ceil(kInt8ClipQuantile * double(numbers)));
+        const size_t rank = numbers - below;  // 0: the largest
+        CV_Assert(rank < top.size());
+        std::nth_element(top.begin(), top.begin() + rank, top.end(), std::greater<float>());
+        const int bins = kInt8ClipBins;
+        const float toBin = float(bins / double(r.hi));
+        const int bin = std::min(bins - 1, std::max(0, int(top[rank] * toBin)));
+        r.clip = double(r.hi) * (bin + 1) / bins;
+        return r;
     }
 
     // PRECISION_INT16 and PRECISION_INT8, 3x3: the input quantised with one scale per tensor and
@@ -411,43 +482,45 @@ public:
         for (int n = 0; n < src.size[0]; n++)
         {
             const float* in = src.ptr<float>(n);
-            // The range, per chunk in parallel (cv::minMaxIdx runs on one thread), then over the
-            // chunks: the same values whatever the split.
-            const size_t total = size_t(cin) * H * W, chunk = 1 << 16;
-            const int chunks = int((total + chunk - 1) / chunk);
-            std::vector<float> lows(chunks, 0.f), highs(chunks, 0.f);
-            parallel_for_(Range(0, chunks), [&](const Range& r) {
-                for (int k = r.start; k < r.end; k++)
-                    int16Weights.kernel.range(in + size_t(k) * chunk, std::min(chunk, total - size_t(k) * chunk), lows[k], highs[k]);
-            });
-            const double lo = *std::min_element(lows.begin(), lows.end()), hi = *std::max_element(highs.begin(), highs.end());
-            const IntegerWeights& iw = int8Weights.kernel.run3 && lo >= 0 ? int8Weights : int16Weights;
-            // INT8 clips at a high percentile rather than the largest value (clippedRange).
-            const double range = &iw == &int8Weights ? clippedRange(in, total, chunk, hi) : std::max(-lo, hi);
-            // An all-zero (or non-finite) input keeps scale 1: zeros stay zeros, the rest saturates.
-            const float sx = range > 0 && range < 1e30 ? float(range / iw.high) : 1.f;
-            for (int o = 0; o < cout; o++)
-                scaleNow[o] = sx * iw.scale[o];
-            fast_convolution::QuantizeJob j;
-            j.input = in;
-            j.cin = cin;
-            j.height = H;
-            j.width = W;
-            j.dilation = d;
-            j.paddedWidth = g.paddedWidth;
-            j.planeStride = g.planeStride;
-            j.invScale = 1.f / sx;
-            j.low = iw.low;
-            j.high = iw.high;
-            j.output = planes;
-            parallel_for_(Range(0, iw.words), [&](const Range& r) { iw.kernel.quantize(j, r.start, r.end); });
+            const size_t total = size_t(cin) * H * W;
+            // INT8: scaled by the sample's clipping point, where the sample has no negative value
+            // and the quantisation finds none either (8 bits without a zero point hold no
+            // negative values); else, and for INT16, by the whole input's range.
+            bool quantised = false;
+            const IntegerWeights* iw = &int16Weights;
+            if (int8Weights.kernel.run3)
+            {
+                const Int8Sample sample = int8Sample(in, total);
+                if (sample.lo >= 0 && sample.hi > 0)
+                {
+                    std::atomic<int> negative(0);
+                    quantiseInput(in, H, W, g.paddedWidth, g.planeStride, int8Weights, sample.clip, &negative, planes);
+                    quantised = negative.load() == 0;
+                    if (quantised)
+                        iw = &int8Weights;
+                }
+            }
+            if (!quantised)
+            {
+                // The range, per chunk in parallel (cv::minMaxIdx runs on one thread), then over
+                // the chunks: the same values whatever the split.
+                const size_t chunk = 1 << 16;
+                const int chunks = int((total + chunk - 1) / chunk);
+                std::vector<float> lows(chunks, 0.f), highs(chunks, 0.f);
+                parallel_for_(Range(0, chunks), [&](const Range& r) {
+                    for (int k = r.start; k < r.end; k++)
+                        int16Weights.kernel.range(in + size_t(k) * chunk, std::min(chunk, total - size_t(k) * chunk), lows[k], highs[k]);
+                });
+                const double lo = *std::min_element(lows.begin(), lows.end()), hi = *std::max_element(highs.begin(), highs.end());
+                quantiseInput(in, H, W, g.paddedWidth, g.planeStride, int16Weights, std::max(-lo, hi), nullptr, planes);
+            }
 
             fast_convolution::IntegerProblem p;
             p.input = planes;
             p.planeStride = g.planeStride;
-            p.words = iw.words;
+            p.words = iw->words;
             setTapOffsets(p.offsets, g.paddedWidth, d);
-            p.weights = iw.packed.data();
+            p.weights = iw->packed.data();
             p.scale = scaleNow.data();
             p.bias = bias.data();
             p.cout = cout;
@@ -455,10 +528,37 @@ public:
             p.activation = activation;
             p.residual = skip ? skip->ptr<float>(n) : nullptr;
             setOutputPlanes(p, H, W, g.paddedWidth);
-            const int tiles = int(g.outStride / iw.kernel.tileSize);
-            parallel_for_(Range(0, tiles), [&](const Range& r) { iw.kernel.run3(p, r.start, r.end); },
+            const int tiles = int(g.outStride / iw->kernel.tileSize);
+            const IntegerWeights& run = *iw;
+            parallel_for_(Range(0, tiles), [&](const Range& r) { run.kernel.run3(p, r.start, r.end); },
                           std::min(double(tiles), 8.0 * std::max(1, getNumThreads())));
         }
+    }
+
+    // The input @p in quantised for @p iw with @p range mapped to iw.high, into the layer's
+    // padded planes of words @p planes, and the output scales set to match; a value below 0 met
+    // sets @p negative (where given).
+    void quantiseInput(const float* in, int H, int W, int paddedWidth, size_t planeStride, const IntegerWeights& iw, double range,
+                       std::atomic<int>* negative, uint32_t* planes)
+    {
+        // An all-zero (or non-finite) input keeps scale 1: zeros stay zeros, the rest saturates.
+        const float sx = range > 0 && range < 1e30 ? float(range / iw.high) : 1.f;
+        for (int o = 0; o < cout; o++)
+            scaleNow[o] = sx * iw.scale[o];
+        fast_convolution::QuantizeJob j;
+        j.input = in;
+        j.cin = cin;
+        j.height = H;
+        j.width = W;
+        j.dilation = dilation;
+        j.paddedWidth = paddedWidth;
+        j.planeStride = planeStride;
+        j.invScale = 1.f / sx;
+        j.low = iw.low;
+        j.high = iw.high;
+        j.output = planes;
+        j.negative = negative;
+        parallel_for_(Range(0, iw.words), [&](const Range& r) { iw.kernel.quantize(j, r.start, r.end); });
     }
 
     // PRECISION_BF16: input channels per group, one AMX tile's depth; the values of both the
