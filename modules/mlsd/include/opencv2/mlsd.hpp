@@ -91,8 +91,8 @@ public:
         /** The 3x3 convolutions on 8-bit integers through AVX-512 VNNI (vpdpbusd, four times
             FP32's multiply-adds per instruction): each input that is never negative (the output
             of a ReLU: every 3x3 layer of the released models) quantised to 0..255 with one scale
-            per tensor, taken from its 99.99th percentile at every forward pass (the few larger
-            values saturate); weights to 8 bits
+            per tensor, taken at every forward pass from the 99.99th percentile of a 16th of its
+            values (the few larger values saturate); weights to 8 bits
             with one scale per output channel, bounded so that the 32-bit sums cannot overflow;
             FP32 outputs. A 3x3 input with values below 0 runs as #PRECISION_INT16 for that pass;
             the 1x1 convolutions and every other layer stay FP32. Lossy and opt-in: it keeps the
