@@ -162,7 +162,7 @@ void run3(const IntegerProblem& p, int tileBegin, int tileEnd)
 
 // Words [wordBegin, wordEnd) of j.input into j.output: PerWord channels per 32-bit word, the
 // first in the low bits, each round(x / scale) saturated to [j.low, j.high]; the padding and a
-// channel past cin hold 0.
+// channel past cin hold 0. An x below 0 sets *j.negative (where given): INT8 has no room for it.
 template <int PerWord>
 void quantize(const QuantizeJob& j, int wordBegin, int wordEnd)
 {
