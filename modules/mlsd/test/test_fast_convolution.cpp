@@ -185,16 +185,17 @@ ReducedRun runReduced(const ConvCase& c, int precision, bool nonNegative = false
     return r;
 }
 
-// INT8's clipping point of @p x (all >= 0), as fast_convolution_layer.cpp documents it: of a
-// sample, the first 64 values of every 1024, the 99.99th percentile in 4096 bins over [0, the
-// sample's largest], the bin's upper edge. A histogram here, as the documentation puts it; the
-// layer finds the same bin from the sample's largest values.
+// INT8's clipping point of @p x (its numbers all >= 0, some > 0), as fast_convolution.hpp
+// documents it: of a sample, the first 64 values of every 1024 with the NaNs left out, the 99.99th
+// percentile in 4096 bins over [0, the sample's largest], the bin's upper edge. A histogram here,
+// as the documentation puts it; the layer finds the same bin from the sample's largest values.
 double int8ClipPoint(const float* x, size_t total)
 {
     std::vector<float> sample;
     for (size_t start = 0; start < total; start += 1024)
         for (size_t i = start; i < std::min(total, start + 64); i++)
-            sample.push_back(x[i]);
+            if (x[i] == x[i])
+                sample.push_back(x[i]);
     const double hi = *std::max_element(sample.begin(), sample.end());
     const int bins = 4096;
     std::vector<int64_t> histogram(bins, 0);
@@ -325,6 +326,59 @@ TEST_P(Mlsd_FastConvolution, int8_matches_its_quantisation_and_cv_dnn)
     const ReducedRun hiddenInt16 = runReduced(c, cv::mlsd::LineSegmentDetector::PRECISION_INT16, true, 100);
     ASSERT_FALSE(HasFailure());
     EXPECT_EQ(cv::norm(hiddenInt8.got, hiddenInt16.got, NORM_INF), 0.0) << c << ": one negative value outside the sample runs INT16";
+}
+
+// INT8's clipping point (fast_convolution::int8Sample) against the histogram of its sample
+// (int8ClipPoint) to the bit, at 1, 3 and 8 threads: heavy-tailed values with ties, zeros and
+// NaNs, samples long enough that the point lies a few dozen values below the largest, a last
+// block shorter than 64 and a tensor shorter than one block; and the ranges that decide INT16
+// instead (a negative value in the sample, a sample with nothing above 0).
+TEST(Mlsd_FastConvolution, int8_clipping_point_is_its_sample_histograms)
+{
+    if (!cv::mlsd::detail::int8Available())
+        MLSD_SKIP("PRECISION_INT8: this build or CPU has no AVX-512 VNNI");
+    const int threads = getNumThreads();
+    RNG rng(31);
+    for (size_t total : {size_t(50), size_t(1024 * 7 + 40), size_t(1024 * 1000 + 1000), size_t(1 << 22) + 17})
+    {
+        std::vector<float> x(total);
+        for (float& v : x)
+        {
+            const double u = rng.uniform(0.0, 1.0);
+            // 30% zeros (a ReLU's), 1% NaN, the rest log-normal rounded to 1/8: long tail, ties.
+            v = u < 0.3 ? 0.f : u < 0.31 ? std::numeric_limits<float>::quiet_NaN()
+                                         : float(std::floor(std::exp(rng.gaussian(1.5)) * 8) / 8);
+        }
+        const double expected = int8ClipPoint(x.data(), total);
+        float hi = 0.f;
+        for (size_t b = 0; b < total; b += 1024)
+            for (size_t i = b; i < std::min(total, b + 64); i++)
+                if (x[i] == x[i])
+                    hi = std::max(hi, x[i]);
+        for (int t : {1, 3, 8})
+        {
+            setNumThreads(t);
+            const cv::mlsd::detail::fast_convolution::Int8Sample s = cv::mlsd::detail::fast_convolution::int8Sample(x.data(), total);
+            setNumThreads(threads);
+            EXPECT_EQ(s.clip, expected) << total << " values, " << t << " threads";
+            EXPECT_EQ(s.lo, 0.f) << total << " values";
+            EXPECT_EQ(s.hi, hi) << total << " values";
+            if (total > 100000)
+                EXPECT_LT(s.clip, double(hi)) << total << " values: the point lies below the largest";
+        }
+        // A negative value in the sample: the range says so (the layer runs INT16).
+        x[1024 + 3] = -2.f;
+        const cv::mlsd::detail::fast_convolution::Int8Sample negative = cv::mlsd::detail::fast_convolution::int8Sample(x.data(), total);
+        if (total > 1024 + 3)
+            EXPECT_EQ(negative.lo, -2.f) << total << " values";
+        // Zeros where the sample looks, values elsewhere: nothing above 0 (the layer runs INT16).
+        for (size_t b = 0; b < total; b += 1024)
+            for (size_t i = b; i < std::min(total, b + 64); i++)
+                x[i] = 0.f;
+        const cv::mlsd::detail::fast_convolution::Int8Sample zeros = cv::mlsd::detail::fast_convolution::int8Sample(x.data(), total);
+        EXPECT_EQ(zeros.hi, 0.f) << total << " values";
+        EXPECT_EQ(zeros.lo, 0.f) << total << " values";
+    }
 }
 
 // bfloat16 as the BF16 kernel rounds (to nearest even), back in a float.

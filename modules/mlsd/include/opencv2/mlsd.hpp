@@ -94,7 +94,8 @@ public:
             per tensor, taken at every forward pass from the 99.99th percentile of a 16th of its
             values (the few larger values saturate); weights to 8 bits
             with one scale per output channel, bounded so that the 32-bit sums cannot overflow;
-            FP32 outputs. A 3x3 input with values below 0 runs as #PRECISION_INT16 for that pass;
+            FP32 outputs. A 3x3 input with values below 0, or whose sampled 16th is nowhere above
+            0, runs as #PRECISION_INT16 for that pass;
             the 1x1 convolutions and every other layer stay FP32. Lossy and opt-in: it keeps the
             detections (sAP, F) rather than the network's outputs bit for bit;
             doc/performance.md ("Reduced precision: PRECISION_INT8") has its speed, sAP, F and

@@ -15,6 +15,8 @@
 #ifndef OPENCV_MLSD_FAST_CONVOLUTION_HPP
 #define OPENCV_MLSD_FAST_CONVOLUTION_HPP
 
+#include <opencv2/core/cvdef.h>
+
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -312,6 +314,19 @@ Bf16Kernel availableBf16Kernel();
 //! this build has and this CPU runs (run3 null where there is none: the build lacks AVX512_ICL,
 //! or the CPU VNNI); fast_convolution_kernels.cpp.
 IntegerKernel availableIntegerKernel(int precision);
+
+//! What PRECISION_INT8 scales a layer's input by (fast_convolution_layer.cpp says why): of a
+//! sample of the @p total values at @p x, the first 64 of every 1024 (NaNs left out), the smallest
+//! and largest number (0 and 0 where there is none) and, where the smallest is >= 0 and the
+//! largest positive and finite, the clipping point: the upper edge of the bin, of 4096 over
+//! [0, largest], that holds the ceil(0.9999 n)-th smallest of its n numbers (else the largest).
+//! The same whatever the thread count. Needs the INT8 kernel (availableIntegerKernel).
+struct Int8Sample
+{
+    float lo = 0.f, hi = 0.f;
+    double clip = 0;
+};
+CV_EXPORTS Int8Sample int8Sample(const float* x, size_t total);
 
 //! The plain C++ reference kernel (fast_convolution_scalar.cpp), name "scalar".
 Kernel scalarKernel();

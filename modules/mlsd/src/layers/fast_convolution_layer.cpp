@@ -29,6 +29,7 @@
 #include <cfloat>
 #include <climits>
 #include <cstring>
+#include <functional>
 #include <mutex>
 #include <unordered_map>
 
@@ -39,6 +40,131 @@ namespace detail {
 namespace {
 
 size_t roundUp(size_t x, size_t a) { return (x + a - 1) / a * a; }
+
+// INT8's inputs are clipped at their kInt8ClipQuantile, estimated from a sample of them in
+// kInt8ClipBins bins over [0, the sample's largest]: at the largest value the 255 steps are too
+// coarse for the bulk of a ReLU's outputs, and the few values clipped cost less
+// (doc/performance.md, "Reduced precision: PRECISION_INT8", has both measured). The sample is a
+// 16th of the values, in blocks of kInt8SampleBlock contiguous ones, one per kInt8SampleSpan: it
+// reads a 16th of the tensor, where every 16th value would read all of it. A value the sample
+// misses can lie beyond its range: a negative one the quantisation reports (forwardInteger), a
+// larger or infinite one saturates.
+constexpr double kInt8ClipQuantile = 0.9999;
+const int kInt8ClipBins = 4096, kInt8SampleBlock = 64, kInt8SampleSpan = 16 * kInt8SampleBlock;
+// Below this (or above its inverse) a largest value is treated as none (scale 1): the bins' and
+// the quantisation's inverse steps would overflow float.
+const double kTinyRange = 1e-30;
+
+} // namespace
+
+namespace fast_convolution {
+
+// The bin that holds the sample's ceil(kInt8ClipQuantile n)-th smallest of its n numbers is the
+// one where a histogram of the sample would reach that count; it is found from the few largest
+// numbers alone, kept per stripe of blocks in parallel (the same whatever the split). Blocks
+// whose largest number is not above the kept ones are skipped.
+Int8Sample int8Sample(const float* in, size_t total)
+{
+    const IntegerKernel kernel = availableIntegerKernel(LineSegmentDetector::PRECISION_INT8);
+    CV_Assert(kernel.range && total > 0);
+    const size_t blocks = (total + kInt8SampleSpan - 1) / kInt8SampleSpan;
+    const size_t size = (blocks - 1) * kInt8SampleBlock + std::min<size_t>(kInt8SampleBlock, total - (blocks - 1) * kInt8SampleSpan);
+    // The sought number and the at most keep - 1 above it (n <= size).
+    const size_t keep = size - size_t(std::ceil(kInt8ClipQuantile * double(size))) + 1;
+    const int stripes = int(std::min<size_t>(blocks, size_t(4 * std::max(1, getNumThreads()))));
+    struct Stripe
+    {
+        float lo = FLT_MAX, hi = -FLT_MAX;
+        size_t numbers = 0;
+        std::vector<float> top;  // the largest numbers (up to keep), a min-heap
+    };
+    std::vector<Stripe> parts(stripes);
+    parallel_for_(Range(0, stripes), [&](const Range& rs) {
+        for (int k = rs.start; k < rs.end; k++)
+        {
+            float lo = FLT_MAX, hi = -FLT_MAX;
+            size_t numbers = 0;
+            std::vector<float> top;
+            top.reserve(keep);
+            const size_t b1 = blocks * (k + 1) / stripes;
+            for (size_t b = blocks * k / stripes; b < b1; b++)
+            {
+                const float* x = in + b * kInt8SampleSpan;
+                const int n = int(std::min<size_t>(kInt8SampleBlock, total - b * kInt8SampleSpan));
+#if defined(__GNUC__)
+                if (b + 4 < b1)
+                    __builtin_prefetch(x + 4 * kInt8SampleSpan);
+#endif
+                // The block's range (NaNs left out) and its NaNs, then its numbers above the
+                // kept ones, if any.
+                float blo, bhi;
+                int nans = 0;
+                for (int i = 0; i < n; i++)
+                    nans += x[i] != x[i];
+                kernel.range(x, size_t(n), blo, bhi);
+                if (nans == n)
+                    continue;
+                numbers += size_t(n - nans);
+                lo = std::min(lo, blo);
+                hi = std::max(hi, bhi);
+                if (top.size() == keep && !(bhi > top.front()))
+                    continue;
+                for (int i = 0; i < n; i++)
+                {
+                    const float v = x[i];
+                    if (!(v == v))
+                        continue;
+                    if (top.size() < keep)
+                    {
+                        top.push_back(v);
+                        std::push_heap(top.begin(), top.end(), std::greater<float>());
+                    }
+                    else if (v > top.front())
+                    {
+                        std::pop_heap(top.begin(), top.end(), std::greater<float>());
+                        top.back() = v;
+                        std::push_heap(top.begin(), top.end(), std::greater<float>());
+                    }
+                }
+            }
+            parts[k].lo = lo;
+            parts[k].hi = hi;
+            parts[k].numbers = numbers;
+            parts[k].top.swap(top);
+        }
+    });
+    Int8Sample r;
+    size_t numbers = 0;
+    std::vector<float> top;
+    r.lo = FLT_MAX;
+    r.hi = -FLT_MAX;
+    for (const Stripe& st : parts)
+    {
+        numbers += st.numbers;
+        r.lo = std::min(r.lo, st.lo);
+        r.hi = std::max(r.hi, st.hi);
+        top.insert(top.end(), st.top.begin(), st.top.end());
+    }
+    if (numbers == 0)
+        r.lo = r.hi = 0.f;
+    r.clip = r.hi;
+    if (r.lo < 0 || !(r.hi >= kTinyRange && r.hi < 1 / kTinyRange))
+        return r;
+    // The sought number is the (numbers - below + 1)-th largest, among the kept ones.
+    const size_t below = size_t(std::ceil(kInt8ClipQuantile * double(numbers)));
+    const size_t rank = numbers - below;  // 0: the largest
+    CV_Assert(rank < top.size());
+    std::nth_element(top.begin(), top.begin() + rank, top.end(), std::greater<float>());
+    const int bins = kInt8ClipBins;
+    const float toBin = float(bins / double(r.hi));
+    const int bin = std::min(bins - 1, std::max(0, int(top[rank] * toBin)));
+    r.clip = double(r.hi) * (bin + 1) / bins;
+    return r;
+}
+
+} // namespace fast_convolution
+
+namespace {
 
 class FastConvolutionLayer CV_FINAL : public dnn::Layer
 {
@@ -354,122 +480,6 @@ public:
         scaleNow.assign(iw.scale.size(), 0.f);
     }
 
-    // INT8's inputs are clipped at their kInt8ClipQuantile, estimated from a sample of them in
-    // kInt8ClipBins bins over [0, the sample's largest]: at the largest value the 255 steps are
-    // too coarse for the bulk of a ReLU's outputs, and the few values clipped cost less
-    // (doc/performance.md, "Reduced precision: PRECISION_INT8", has both measured). The sample is
-    // a 16th of the values, in blocks of kInt8SampleBlock contiguous ones, one per
-    // kInt8SampleSpan: it reads a 16th of the tensor, where every 16th value would read all of it.
-    static constexpr double kInt8ClipQuantile = 0.9999;
-    static const int kInt8ClipBins = 4096, kInt8SampleBlock = 64, kInt8SampleSpan = 16 * kInt8SampleBlock;
-
-    struct Int8Sample
-    {
-        float lo = 0.f, hi = 0.f;  // the sample's smallest and largest number (0 and 0 where none), NaNs left out
-        double clip = 0;           // its clipping point where lo >= 0 and 0 < hi < 1e30, else hi
-    };
-
-    // The sample of @p total values: its range and its clipping point, the upper edge of the bin
-    // that holds the sample's ceil(kInt8ClipQuantile n)-th smallest of its n numbers. That bin is
-    // the one where a histogram of the sample would reach that count; it is found from the few
-    // largest numbers alone, kept per stripe of blocks in parallel: the same whatever the split.
-    Int8Sample int8Sample(const float* in, size_t total) const
-    {
-        const size_t blocks = (total + kInt8SampleSpan - 1) / kInt8SampleSpan;
-        const size_t size = (blocks - 1) * kInt8SampleBlock + std::min<size_t>(kInt8SampleBlock, total - (blocks - 1) * kInt8SampleSpan);
-        // At most this many numbers lie above the one sought (n <= size).
-        const size_t keep = size - size_t(std::ceil(kInt8ClipQuantile * double(size))) + 1;
-        const int stripes = int(std::min<size_t>(blocks, size_t(4 * std::max(1, getNumThreads()))));
-        struct Stripe
-        {
-            float lo = FLT_MAX, hi = -FLT_MAX;
-            size_t numbers = 0;
-            std::vector<float> top;  // the largest numbers (up to keep), a min-heap
-        };
-        std::vector<Stripe> parts(stripes);
-        parallel_for_(Range(0, stripes), [&](const Range& rs) {
-            for (int k = rs.start; k < rs.end; k++)
-            {
-                float lo = FLT_MAX, hi = -FLT_MAX;
-                size_t numbers = 0;
-                std::vector<float> top;
-                top.reserve(keep);
-                const size_t b1 = blocks * (k + 1) / stripes;
-                for (size_t b = blocks * k / stripes; b < b1; b++)
-                {
-                    const float* x = in + b * kInt8SampleSpan;
-                    const int n = int(std::min<size_t>(kInt8SampleBlock, total - b * kInt8SampleSpan));
-#if defined(__GNUC__)
-                    if (b + 4 < b1)
-                        __builtin_prefetch(x + 4 * kInt8SampleSpan);
-#endif
-                    // The block's range (NaNs left out) and its NaNs, then its numbers above the
-                    // kept ones, if any.
-                    float blo, bhi;
-                    int nans = 0;
-                    for (int i = 0; i < n; i++)
-                        nans += x[i] != x[i];
-                    int16Weights.kernel.range(x, size_t(n), blo, bhi);
-                    if (nans == n)
-                        continue;
-                    numbers += size_t(n - nans);
-                    lo = std::min(lo, blo);
-                    hi = std::max(hi, bhi);
-                    if (top.size() == keep && !(bhi > top.front()))
-                        continue;
-                    for (int i = 0; i < n; i++)
-                    {
-                        const float v = x[i];
-                        if (!(v == v))
-                            continue;
-                        if (top.size() < keep)
-                        {
-                            top.push_back(v);
-                            std::push_heap(top.begin(), top.end(), std::greater<float>());
-                        }
-                        else if (v > top.front())
-                        {
-                            std::pop_heap(top.begin(), top.end(), std::greater<float>());
-                            top.back() = v;
-                            std::push_heap(top.begin(), top.end(), std::greater<float>());
-                        }
-                    }
-                }
-                parts[k].lo = lo;
-                parts[k].hi = hi;
-                parts[k].numbers = numbers;
-                parts[k].top.swap(top);
-            }
-        });
-        Int8Sample r;
-        size_t numbers = 0;
-        std::vector<float> top;
-        r.lo = FLT_MAX;
-        r.hi = -FLT_MAX;
-        for (const Stripe& st : parts)
-        {
-            numbers += st.numbers;
-            r.lo = std::min(r.lo, st.lo);
-            r.hi = std::max(r.hi, st.hi);
-            top.insert(top.end(), st.top.begin(), st.top.end());
-        }
-        if (numbers == 0)
-            r.lo = r.hi = 0.f;
-        r.clip = r.hi;
-        if (r.lo < 0 || !(r.hi > 0 && r.hi < 1e30))
-            return r;
-        // The sought number is the (numbers - below + 1)-th largest, among the kept ones.
-        const size_t below = size_t(std::ceil(kInt8ClipQuantile * double(numbers)));
-        const size_t rank = numbers - below;  // 0: the largest
-        CV_Assert(rank < top.size());
-        std::nth_element(top.begin(), top.begin() + rank, top.end(), std::greater<float>());
-        const int bins = kInt8ClipBins;
-        const float toBin = float(bins / double(r.hi));
-        const int bin = std::min(bins - 1, std::max(0, int(top[rank] * toBin)));
-        r.clip = double(r.hi) * (bin + 1) / bins;
-        return r;
-    }
-
     // PRECISION_INT16 and PRECISION_INT8, 3x3: the input quantised with one scale per tensor and
     // forward pass, from its range, into the padded planes of words; the kernel writes the float
     // output planes as the FP32 direct path's. An INT8 layer whose input has a value below 0
@@ -483,14 +493,14 @@ public:
         {
             const float* in = src.ptr<float>(n);
             const size_t total = size_t(cin) * H * W;
-            // INT8: scaled by the sample's clipping point, where the sample has no negative value
-            // and the quantisation finds none either (8 bits without a zero point hold no
-            // negative values); else, and for INT16, by the whole input's range.
+            // INT8: scaled by the sample's clipping point, where the sample has a positive value
+            // and no negative one and the quantisation finds none either (8 bits without a zero
+            // point hold no negative values); else, and for INT16, by the whole input's range.
             bool quantised = false;
             const IntegerWeights* iw = &int16Weights;
             if (int8Weights.kernel.run3)
             {
-                const Int8Sample sample = int8Sample(in, total);
+                const fast_convolution::Int8Sample sample = fast_convolution::int8Sample(in, total);
                 if (sample.lo >= 0 && sample.hi > 0)
                 {
                     std::atomic<int> negative(0);
@@ -541,8 +551,9 @@ public:
     void quantiseInput(const float* in, int H, int W, int paddedWidth, size_t planeStride, const IntegerWeights& iw, double range,
                        std::atomic<int>* negative, uint32_t* planes)
     {
-        // An all-zero (or non-finite) input keeps scale 1: zeros stay zeros, the rest saturates.
-        const float sx = range > 0 && range < 1e30 ? float(range / iw.high) : 1.f;
+        // An all-zero (or non-finite, or vanishingly small) input keeps scale 1: zeros stay
+        // zeros, the rest saturates.
+        const float sx = range >= kTinyRange && range < 1 / kTinyRange ? float(range / iw.high) : 1.f;
         for (int o = 0; o < cout; o++)
             scaleNow[o] = sx * iw.scale[o];
         fast_convolution::QuantizeJob j;
