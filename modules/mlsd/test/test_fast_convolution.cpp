@@ -366,11 +366,12 @@ TEST(Mlsd_FastConvolution, int8_clipping_point_is_its_sample_histograms)
             if (total > 100000)
                 EXPECT_LT(s.clip, double(hi)) << total << " values: the point lies below the largest";
         }
-        // A negative value in the sample: the range says so (the layer runs INT16).
-        x[1024 + 3] = -2.f;
+        // A negative value in the sample (in its second block, or its last value): the range
+        // says so (the layer runs INT16).
+        const size_t at = total > 1024 + 3 ? 1024 + 3 : total - 1;
+        x[at] = -2.f;
         const cv::mlsd::detail::fast_convolution::Int8Sample negative = cv::mlsd::detail::fast_convolution::int8Sample(x.data(), total);
-        if (total > 1024 + 3)
-            EXPECT_EQ(negative.lo, -2.f) << total << " values";
+        EXPECT_EQ(negative.lo, -2.f) << total << " values";
         // Zeros where the sample looks, values elsewhere: nothing above 0 (the layer runs INT16).
         for (size_t b = 0; b < total; b += 1024)
             for (size_t i = b; i < std::min(total, b + 64); i++)
