@@ -185,17 +185,24 @@ ReducedRun runReduced(const ConvCase& c, int precision, bool nonNegative = false
     return r;
 }
 
-// INT8's clipping point of @p x (its numbers all >= 0, some > 0), as fast_convolution.hpp
-// documents it: of a sample, the first 64 values of every 1024 with the NaNs left out, the 99.99th
-// percentile in 4096 bins over [0, the sample's largest], the bin's upper edge. A histogram here,
-// as the documentation puts it; the layer finds the same bin from the sample's largest values.
-double int8ClipPoint(const float* x, size_t total)
+// The numbers of INT8's sample of @p x, as fast_convolution.hpp documents it: the first 64
+// values of every 1024, the NaNs left out.
+std::vector<float> int8SampleNumbers(const float* x, size_t total)
 {
     std::vector<float> sample;
     for (size_t start = 0; start < total; start += 1024)
         for (size_t i = start; i < std::min(total, start + 64); i++)
             if (x[i] == x[i])
                 sample.push_back(x[i]);
+    return sample;
+}
+
+// INT8's clipping point of @p x (its numbers all >= 0, some > 0): the 99.99th percentile of its
+// sample in 4096 bins over [0, the sample's largest], the bin's upper edge. A histogram here, as
+// the documentation puts it; the layer finds the same bin from the sample's largest values.
+double int8ClipPoint(const float* x, size_t total)
+{
+    const std::vector<float> sample = int8SampleNumbers(x, total);
     const double hi = *std::max_element(sample.begin(), sample.end());
     const int bins = 4096;
     std::vector<int64_t> histogram(bins, 0);
@@ -350,11 +357,8 @@ TEST(Mlsd_FastConvolution, int8_clipping_point_is_its_sample_histograms)
                                          : float(std::floor(std::exp(rng.gaussian(1.5)) * 8) / 8);
         }
         const double expected = int8ClipPoint(x.data(), total);
-        float hi = 0.f;
-        for (size_t b = 0; b < total; b += 1024)
-            for (size_t i = b; i < std::min(total, b + 64); i++)
-                if (x[i] == x[i])
-                    hi = std::max(hi, x[i]);
+        const std::vector<float> sample = int8SampleNumbers(x.data(), total);
+        const float hi = *std::max_element(sample.begin(), sample.end());
         for (int t : {1, 3, 8})
         {
             setNumThreads(t);

@@ -496,8 +496,7 @@ public:
             // INT8: scaled by the sample's clipping point, where the sample has a positive value
             // and no negative one and the quantisation finds none either (8 bits without a zero
             // point hold no negative values); else, and for INT16, by the whole input's range.
-            bool quantised = false;
-            const IntegerWeights* iw = &int16Weights;
+            bool int8 = false;
             if (int8Weights.kernel.run3)
             {
                 const fast_convolution::Int8Sample sample = fast_convolution::int8Sample(in, total);
@@ -505,12 +504,10 @@ public:
                 {
                     std::atomic<int> negative(0);
                     quantiseInput(in, H, W, g.paddedWidth, g.planeStride, int8Weights, sample.clip, &negative, planes);
-                    quantised = negative.load() == 0;
-                    if (quantised)
-                        iw = &int8Weights;
+                    int8 = negative.load() == 0;
                 }
             }
-            if (!quantised)
+            if (!int8)
             {
                 // The range, per chunk in parallel (cv::minMaxIdx runs on one thread), then over
                 // the chunks: the same values whatever the split.
@@ -525,12 +522,13 @@ public:
                 quantiseInput(in, H, W, g.paddedWidth, g.planeStride, int16Weights, std::max(-lo, hi), nullptr, planes);
             }
 
+            const IntegerWeights& iw = int8 ? int8Weights : int16Weights;
             fast_convolution::IntegerProblem p;
             p.input = planes;
             p.planeStride = g.planeStride;
-            p.words = iw->words;
+            p.words = iw.words;
             setTapOffsets(p.offsets, g.paddedWidth, d);
-            p.weights = iw->packed.data();
+            p.weights = iw.packed.data();
             p.scale = scaleNow.data();
             p.bias = bias.data();
             p.cout = cout;
@@ -538,9 +536,8 @@ public:
             p.activation = activation;
             p.residual = skip ? skip->ptr<float>(n) : nullptr;
             setOutputPlanes(p, H, W, g.paddedWidth);
-            const int tiles = int(g.outStride / iw->kernel.tileSize);
-            const IntegerWeights& run = *iw;
-            parallel_for_(Range(0, tiles), [&](const Range& r) { run.kernel.run3(p, r.start, r.end); },
+            const int tiles = int(g.outStride / iw.kernel.tileSize);
+            parallel_for_(Range(0, tiles), [&](const Range& r) { iw.kernel.run3(p, r.start, r.end); },
                           std::min(double(tiles), 8.0 * std::max(1, getNumThreads())));
         }
     }
