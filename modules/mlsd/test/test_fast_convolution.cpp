@@ -541,6 +541,41 @@ TEST(Mlsd_FastConvolution, stride2_stem_matches_cv_dnn_with_every_kernel)
     }
 }
 
+// One layer object on inputs of changing size, as with Params::keepAspectRatio: a 64-channel 3x3
+// runs direct at 40 x 40 and Winograd from 128 x 128 (useWinograd's area rule), each path's
+// weights packed when it first runs. Every kernel against cv::dnn's own convolution, at each size
+// in turn and back.
+TEST(Mlsd_FastConvolution, one_layer_runs_direct_and_winograd_as_its_input_size_changes)
+{
+    const ConvCase small{64, 64, 40, 40, 3, 1, "Relu"}, large{64, 64, 128, 128, 3, 1, "Relu"};
+    const ConvCase sizes[] = {small, large, small, large};
+    std::vector<Mat> inputs, refs;
+    for (const ConvCase& c : sizes)
+    {
+        Mat input(std::vector<int>{1, c.cin, c.h, c.w}, CV_32F);
+        randu(input, -3.f, 3.f);
+        inputs.push_back(input);
+        refs.push_back(forward(convModel(c), input).clone());
+    }
+    for (const std::string& kernel : kernels())
+    {
+        SCOPED_TRACE("kernel " + kernel);
+        onnx::ModelProto routed = convModel(small);
+        ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(routed), 1);
+        const std::string bytes = onnx_builder::serialize(routed);
+        dnn::Net net = dnn::readNetFromONNX(bytes.data(), bytes.size());
+        ASSERT_EQ(cv::mlsd::detail::configureFastConvolutions(net, settingsFor(kernel)), 1);
+        for (size_t i = 0; i < inputs.size(); i++)
+        {
+            SCOPED_TRACE("run " + std::to_string(i) + ", " + std::to_string(sizes[i].w) + "x" + std::to_string(sizes[i].h));
+            net.setInput(inputs[i]);
+            const Mat got = net.forward();
+            ASSERT_EQ(got.size, refs[i].size);
+            EXPECT_LE(cv::norm(refs[i], got, NORM_INF), 2e-5 * std::max(1.0, cv::norm(refs[i], NORM_INF)));
+        }
+    }
+}
+
 // A MobileNetV2 block: x -> 1x1 expand -> ReLU6 -> depthwise 3x3 (stride 1 with pads 1, or 2 with
 // SAME_UPPER, as padIntoConvolution writes the released models') -> ReLU6 -> 1x1 project [-> + x].
 struct BlockCase

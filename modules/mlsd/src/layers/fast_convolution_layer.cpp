@@ -188,9 +188,10 @@ public:
             CV_Error(Error::StsBadArg, "mlsd: MlsdFastConvolution '" + name + "' has a bias that does not match its weight");
     }
 
-    // The kernel and precision of this layer's net (configureFastConvolutions); the weights packed
-    // for them. Until then the layer refuses to run (forward). Not once it has run: cv::dnn sized
-    // its buffers for the kernel it had.
+    // The kernel and precision of this layer's net (configureFastConvolutions); the integer and
+    // BF16 weights packed for them (the FP32 ones when a forward pass first needs them: packFor).
+    // Until then the layer refuses to run (forward). Not once it has run: cv::dnn sized its
+    // buffers for the kernel it had.
     void configure(const FastConvolutionSettings& settings)
     {
         CV_Assert(settings.kernel);
@@ -199,21 +200,28 @@ public:
         configured = false;
         kernel = *settings.kernel;
 
-        // Weights packed as the kernel reads them: per block of mr output channels, per input
-        // channel and tap, the mr weights side by side (broadcast one by one).
+        // The bias as every path reads it: per block of mr output channels, zero past cout. The
+        // FP32 weights are packed when a forward pass first needs them (packFor).
         const int mr = kernel.mr, blocksN = (cout + mr - 1) / mr;
         const float* w = blobs[0].ptr<float>();
-        Mat b = blobs.size() == 2 ? blobs[1].reshape(1, 1) : Mat();
-        fast_convolution::packDirectWeights(w, b.empty() ? nullptr : b.ptr<float>(), cout, cin, taps, mr, packed, bias);
+        bias.assign(size_t(blocksN) * mr, 0.f);
+        if (blobs.size() == 2)
+            std::copy(blobs[1].ptr<float>(), blobs[1].ptr<float>() + cout, bias.begin());
         blocks = blocksN;
+        packed.clear();
+        packed.shrink_to_fit();
+        wgWeights.clear();
+        wgWeights.shrink_to_fit();
 
         // PRECISION_INT16 and PRECISION_INT8: the 3x3 layers run the integer kernels, direct (the
         // 1x1 ones, memory-bound in M-LSD, stay FP32: doc/performance.md, "Reduced precision").
-        // An INT8 layer keeps INT16 weights too, for the inputs that are not all >= 0.
+        // An INT8 layer runs INT16 for the inputs that are not all >= 0: it packs those weights
+        // the first time it meets one (forwardInteger).
         const bool int8 = settings.precision == LineSegmentDetector::PRECISION_INT8;
         runsInteger = taps == 9 && stride == 1 && (settings.precision == LineSegmentDetector::PRECISION_INT16 || int8);
+        int16Weights = IntegerWeights();
         if (runsInteger)
-            packInteger(w, LineSegmentDetector::PRECISION_INT16, int16Weights);
+            packInteger(int8 ? nullptr : w, LineSegmentDetector::PRECISION_INT16, int16Weights);
         int8Weights = IntegerWeights();
         if (runsInteger && int8)
             packInteger(w, LineSegmentDetector::PRECISION_INT8, int8Weights);
@@ -226,29 +234,7 @@ public:
         // Winograd F(4x4, 3x3) where it pays (see useWinograd).
         winograd = !runsInteger && !runsBf16 && taps == 9 && stride == 1 && dilation == 1 && cin >= 32 && cout >= 32 && kernel.winogradInput;
         if (winograd)
-        {
-            // U[xi] = (G g G^T) per (o, c), packed per xi as the 1x1 kernel reads weights, with
-            // G = [1/4 0 0; -1/6 -1/6 -1/6; -1/6 1/6 -1/6; 1/24 1/12 1/6; 1/24 -1/12 1/6; 0 0 1].
-            const int N = fast_convolution::kWinogradM + 2;
-            const double G[6][3] = {{0.25, 0, 0}, {-1.0 / 6, -1.0 / 6, -1.0 / 6}, {-1.0 / 6, 1.0 / 6, -1.0 / 6},
-                                    {1.0 / 24, 1.0 / 12, 1.0 / 6}, {1.0 / 24, -1.0 / 12, 1.0 / 6}, {0, 0, 1}};
-            wgWeights.assign(size_t(N * N) * blocksN * cin * mr, 0.f);
-            for (int o = 0; o < cout; o++)
-                for (int c = 0; c < cin; c++)
-                {
-                    const float* g = w + (size_t(o) * cin + c) * 9;
-                    for (int i = 0; i < N; i++)
-                        for (int j = 0; j < N; j++)
-                        {
-                            double u = 0;
-                            for (int ky = 0; ky < 3; ky++)
-                                for (int kx = 0; kx < 3; kx++)
-                                    u += G[i][ky] * g[ky * 3 + kx] * G[j][kx];
-                            wgWeights[((size_t(i * N + j) * blocksN + o / mr) * cin + c) * mr + o % mr] = float(u);
-                        }
-                }
             zeros.assign(size_t(blocksN) * mr, 0.f);
-        }
         configured = true;
     }
 
@@ -328,6 +314,7 @@ public:
         const Mat& src = inputs[0];
         Mat& dst = outputs[0];
         const Mat* skip = residual ? &inputs[1] : nullptr;
+        packFor(src.size[2], src.size[3]);
         if (runsBf16)
             return forwardBf16(src, skip, dst, internals);
         if (taps == 1)
@@ -440,7 +427,8 @@ public:
 
     // Weights for the integer kernel of @p precision: per output channel the scale that meets
     // both bounds, round(w / scale), 2 (4) input channels to a word, the first in the low bits,
-    // packed per block of mr output channels, per word and tap.
+    // packed per block of mr output channels, per word and tap. With @p w null, only the kernel
+    // and the layout (the weights and scales are left empty).
     void packInteger(const float* w, int precision, IntegerWeights& iw)
     {
         const bool int8 = precision == LineSegmentDetector::PRECISION_INT8;
@@ -456,6 +444,8 @@ public:
         // Rounding adds at most n / 2 to sum |w_q|: keep n below the budget.
         const double budget = double(INT_MAX / iw.high) - n;
         iw.words = (cin + per - 1) / per;
+        if (!w)
+            return;
         iw.packed.assign(size_t(blocksN) * iw.words * 9 * mr, 0);
         iw.scale.assign(size_t(blocksN) * mr, 0.f);
         for (int o = 0; o < cout; o++)
@@ -509,6 +499,12 @@ public:
             }
             if (!int8)
             {
+                if (int16Weights.packed.empty())
+                {
+                    std::lock_guard<std::mutex> lock(packing);
+                    if (int16Weights.packed.empty())
+                        packInteger(blobs[0].ptr<float>(), LineSegmentDetector::PRECISION_INT16, int16Weights);
+                }
                 // The range, per chunk in parallel (cv::minMaxIdx runs on one thread), then over
                 // the chunks: the same values whatever the split.
                 const size_t chunk = 1 << 16;
@@ -760,6 +756,54 @@ public:
         }
     }
 
+    // The FP32 weights of the path forward() takes for an input of H x W, packed the first time
+    // it takes it: a layer holds only what its inputs use. Most 3x3 layers only ever run one of
+    // direct and Winograd (whose weights are 4x the direct ones), and the integer and BF16 paths
+    // neither.
+    void packFor(int H, int W)
+    {
+        if (runsBf16 || runsInteger)
+            return;
+        std::lock_guard<std::mutex> lock(packing);
+        if (useWinograd(H, W))
+        {
+            if (wgWeights.empty())
+                packWinograd();
+        }
+        else if (packed.empty())
+        {
+            // Per block of mr output channels, per input channel and tap, the mr weights side by
+            // side (broadcast one by one); the bias is configure()'s.
+            std::vector<float> unusedBias;
+            fast_convolution::packDirectWeights(blobs[0].ptr<float>(), nullptr, cout, cin, taps, kernel.mr, packed, unusedBias);
+        }
+    }
+
+    void packWinograd()
+    {
+        // U[xi] = (G g G^T) per (o, c), packed per xi as the 1x1 kernel reads weights, with
+        // G = [1/4 0 0; -1/6 -1/6 -1/6; -1/6 1/6 -1/6; 1/24 1/12 1/6; 1/24 -1/12 1/6; 0 0 1].
+        const int N = fast_convolution::kWinogradM + 2, mr = kernel.mr;
+        const double G[6][3] = {{0.25, 0, 0}, {-1.0 / 6, -1.0 / 6, -1.0 / 6}, {-1.0 / 6, 1.0 / 6, -1.0 / 6},
+                                {1.0 / 24, 1.0 / 12, 1.0 / 6}, {1.0 / 24, -1.0 / 12, 1.0 / 6}, {0, 0, 1}};
+        const float* w = blobs[0].ptr<float>();
+        wgWeights.assign(size_t(N * N) * blocks * cin * mr, 0.f);
+        for (int o = 0; o < cout; o++)
+            for (int c = 0; c < cin; c++)
+            {
+                const float* g = w + (size_t(o) * cin + c) * 9;
+                for (int i = 0; i < N; i++)
+                    for (int j = 0; j < N; j++)
+                    {
+                        double u = 0;
+                        for (int ky = 0; ky < 3; ky++)
+                            for (int kx = 0; kx < 3; kx++)
+                                u += G[i][ky] * g[ky * 3 + kx] * G[j][kx];
+                        wgWeights[((size_t(i * N + j) * blocks + o / mr) * cin + c) * mr + o % mr] = float(u);
+                    }
+            }
+    }
+
     // The rule comes from per-layer timings of the direct and Winograd paths (the table is in
     // doc/performance.md). The transforms cost per input and output element, the GEMMs save per
     // channel pair: Winograd needs many channels, or large maps where the direct kernel's tiles
@@ -930,9 +974,11 @@ private:
     fast_convolution::Kernel kernel = {"none", 0, 0, nullptr, nullptr, 0, nullptr, nullptr, nullptr, nullptr, nullptr};
     int dilation = 1, stride = 1, activation = 0, cin = 0, cout = 0, blocks = 0, taps = 9;
     bool winograd = false, residual = false;
-    std::vector<float> packed, bias, wgWeights, zeros;
-    // PRECISION_INT16 and PRECISION_INT8 (3x3 only): the INT16 weights (and the INT8 ones with
-    // PRECISION_INT8), and the per-forward scales (the input's folded in).
+    std::vector<float> packed, bias, wgWeights, zeros;  // packed and wgWeights: see packFor
+    std::mutex packing;
+    // PRECISION_INT16 and PRECISION_INT8 (3x3 only): the INT16 weights (with PRECISION_INT8 the
+    // INT8 ones, and the INT16 ones packed only at the first input with a value below 0), and the
+    // per-forward scales (the input's folded in).
     bool runsInteger = false;
     IntegerWeights int16Weights, int8Weights;
     std::vector<float> scaleNow;
