@@ -576,6 +576,63 @@ TEST(Mlsd_FastConvolution, one_layer_runs_direct_and_winograd_as_its_input_size_
     }
 }
 
+// The fused block's depthwise step on its own: every kernel's rows against depthwiseAt(), at
+// strides 1 and 2, for 1 to 5 output rows (at stride 1 the vector kernels take two rows at a
+// time: odd counts leave one), widths with and without a partial last vector, and both left
+// paddings. Each row's last vector may spill into the next row's start, which that row then
+// overwrites: every output row is compared whole.
+TEST(Mlsd_FastConvolution, depthwise_rows_match_their_reference_with_every_kernel)
+{
+    using cv::mlsd::detail::fast_convolution::DepthwiseRows;
+    const int slack = cv::mlsd::detail::fast_convolution::kDepthwiseSlack;
+    RNG rng(2468);
+    for (const std::string& kernel : kernels())
+    {
+        const cv::mlsd::detail::fast_convolution::Kernel* k = settingsFor(kernel).kernel;
+        ASSERT_TRUE(k && k->depthwise) << kernel;
+        for (int stride : {1, 2})
+            for (int count = 1; count <= 5; count++)
+                for (int width : {1, 7, 16, 20, 33, 40})
+                    for (int padLeft : {0, 1})
+                    {
+                        SCOPED_TRACE(kernel + ": stride " + std::to_string(stride) + ", " + std::to_string(count) + " rows of " +
+                                     std::to_string(width) + ", padLeft " + std::to_string(padLeft));
+                        const int inputRows = stride * (count - 1) + 3;
+                        // Each input row readable and zero from -1 to width + slack - 1.
+                        std::vector<std::vector<float>> rows(inputRows, std::vector<float>(size_t(width + 1 + slack), 0.f));
+                        std::vector<const float*> pointers;
+                        for (std::vector<float>& r : rows)
+                        {
+                            for (int x = 0; x < width; x++)
+                                r[x + 1] = rng.uniform(-3.f, 3.f);
+                            pointers.push_back(r.data() + 1);
+                        }
+                        float weights[9];
+                        for (float& w : weights)
+                            w = rng.uniform(-1.f, 1.f);
+                        DepthwiseRows d;
+                        d.rows = pointers.data();
+                        d.count = count;
+                        d.width = width;
+                        d.stride = stride;
+                        d.padLeft = padLeft;
+                        d.weights = weights;
+                        d.bias = rng.uniform(-0.5f, 0.5f);
+                        d.activation = cv::mlsd::detail::fast_convolution::ACT_RELU6;
+                        d.outWidth = stride == 1 ? width : (width + 1) / 2;
+                        std::vector<float> out(size_t(count) * d.outWidth + 64, std::numeric_limits<float>::quiet_NaN());
+                        d.out = out.data();
+                        k->depthwise(d);
+                        for (int i = 0; i < count; i++)
+                            for (int x = 0; x < d.outWidth; x++)
+                            {
+                                const float ref = cv::mlsd::detail::fast_convolution::depthwiseAt(d, i, x), got = out[size_t(i) * d.outWidth + x];
+                                ASSERT_LE(std::abs(got - ref), 1e-5f * std::max(1.f, std::abs(ref))) << "row " << i << ", x " << x;
+                            }
+                    }
+    }
+}
+
 // A MobileNetV2 block: x -> 1x1 expand -> ReLU6 -> depthwise 3x3 (stride 1 with pads 1, or 2 with
 // SAME_UPPER, as padIntoConvolution writes the released models') -> ReLU6 -> 1x1 project [-> + x].
 struct BlockCase

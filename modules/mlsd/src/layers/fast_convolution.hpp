@@ -124,34 +124,37 @@ struct WinogradChunk
     size_t outPlaneStride, outRowLen, outPhaseOffset;
 };
 
-// One output row of a depthwise 3x3 convolution (the inverted-residual layer's middle step):
-// out[x] = activation(bias + sum over ky, kx of weights[3 ky + kx] * rows[ky][stride x + kx - padLeft]).
-// The rows are padded: readable, and zero, from index -1 to width + kDepthwiseSlack - 1, so
-// that no kernel tests a bound; the output is written in whole vectors, up to outWidth rounded up
-// to the kernel's vec.
-struct DepthwiseRow
+// Output rows of a depthwise 3x3 convolution (the inverted-residual layer's middle step), for one
+// channel: out row i, x = activation(bias + sum over ky, kx of weights[3 ky + kx] *
+// rows[stride i + ky][stride x + kx - padLeft]). The input rows are padded: readable, and zero,
+// from index -1 to width + kDepthwiseSlack - 1, so that no kernel tests a bound (a row above or
+// below the image is a padded row of zeros); the output rows lie outWidth apart, each written in
+// whole vectors up to outWidth rounded up to the kernel's vec (into the next row's start, or past
+// the last row).
+struct DepthwiseRows
 {
-    const float* rows[3];  //!< the three input rows (a padded row of zeros above or below the image)
+    const float* const* rows;  //!< stride * (count - 1) + 3 input rows
+    int count;                 //!< output rows
     int width, stride, padLeft;
-    const float* weights;  //!< 9, row by row
+    const float* weights;      //!< 9, row by row
     float bias;
-    int activation;        //!< Activation
+    int activation;            //!< Activation
     float* out;
     int outWidth;
 };
 
-//! Zero floats a DepthwiseRow's rows need past their width: the reads of a last vector of up to
-//! 16 outputs at stride 2, with room.
+//! Zero floats a DepthwiseRows' input rows need past their width: the reads of a last vector of
+//! up to 16 outputs at stride 2, with room.
 const int kDepthwiseSlack = 40;
 
-//! Output x of a DepthwiseRow, one tap at a time: the reference the vector kernels are tested
-//! against.
-inline float depthwiseAt(const DepthwiseRow& r, int x)
+//! Output (i, x) of a DepthwiseRows, one tap at a time: the reference the vector kernels are
+//! tested against (every kernel sums the taps in this order).
+inline float depthwiseAt(const DepthwiseRows& r, int i, int x)
 {
     float acc = r.bias;
     for (int ky = 0; ky < 3; ky++)
         for (int kx = 0; kx < 3; kx++)
-            acc += r.weights[ky * 3 + kx] * r.rows[ky][r.stride * x + kx - r.padLeft];
+            acc += r.weights[ky * 3 + kx] * r.rows[r.stride * i + ky][r.stride * x + kx - r.padLeft];
     if (r.activation != ACT_NONE)
         acc = acc > 0.f ? acc : 0.f;
     if (r.activation == ACT_RELU6)
@@ -173,7 +176,7 @@ struct Kernel
     int vec;  //!< floats per vector: Winograd tile rows are padded to a multiple of it
     void (*winogradInput)(const WinogradChunk& w);   //!< F(4x4, 3x3) transforms
     void (*winogradOutput)(const WinogradChunk& w);
-    void (*depthwise)(const DepthwiseRow& r);        //!< depthwise 3x3, stride 1 or 2
+    void (*depthwise)(const DepthwiseRows& r);       //!< depthwise 3x3, stride 1 or 2
     //! A row of W input floats into the kWinogradM phases of a zeroed padded row (phaseOffset
     //! apart): phase ph holds columns kWinogradM j + ph - 1 (the first, column -1, stays zero).
     void (*winogradSplitRow)(const float* src, int W, float* row, size_t phaseOffset);

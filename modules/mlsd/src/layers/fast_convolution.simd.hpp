@@ -281,9 +281,11 @@ void winogradMergeRow(const float* row, size_t phaseOffset, int W, const float* 
         dst[x] += residual[x];
 }
 
-// Depthwise 3x3 along one output row, VEC outputs at a time (the padded rows make every vector
-// whole; stride 2 reads even and odd columns apart), the taps summed in depthwiseAt()'s order.
-void depthwise(const DepthwiseRow& r)
+// Depthwise 3x3, VEC outputs at a time (the padded rows make every vector whole; stride 2 reads
+// even and odd columns apart), the taps summed in depthwiseAt()'s order. The weights are
+// broadcast once for all the rows; at stride 1 two output rows go together, sharing the loads
+// of their two common input rows, each with its own chain of sums.
+void depthwise(const DepthwiseRows& r)
 {
     const v_float32 zero = vx_setzero_f32(), six = vx_setall_f32(6.f), bias = vx_setall_f32(r.bias);
     v_float32 w[9];
@@ -292,34 +294,96 @@ void depthwise(const DepthwiseRow& r)
     const int pl = r.padLeft;
     if (r.stride == 1)
     {
+        int i = 0;
+        for (; i + 2 <= r.count; i += 2)
+        {
+            const float* const* in = r.rows + i;
+            float* out0 = r.out + size_t(i) * r.outWidth;
+            float* out1 = out0 + r.outWidth;
+            // Row i + 1 first, as its last vector may reach into row i + 2's start, not back
+            // into row i + 1's own from row i's.
+            v_float32 last0 = zero;
+            int lastX = -1;
+            for (int x = 0; x < r.outWidth; x += VEC)
+            {
+                v_float32 a0 = bias, a1 = bias;
+                const float* p0 = in[0] + x - pl;
+                const float* p1 = in[1] + x - pl;
+                const float* p2 = in[2] + x - pl;
+                const float* p3 = in[3] + x - pl;
+                a0 = v_fma(vx_load(p0), w[0], a0);
+                a0 = v_fma(vx_load(p0 + 1), w[1], a0);
+                a0 = v_fma(vx_load(p0 + 2), w[2], a0);
+                const v_float32 b0 = vx_load(p1), b1 = vx_load(p1 + 1), b2 = vx_load(p1 + 2);
+                a0 = v_fma(b0, w[3], a0);
+                a0 = v_fma(b1, w[4], a0);
+                a0 = v_fma(b2, w[5], a0);
+                a1 = v_fma(b0, w[0], a1);
+                a1 = v_fma(b1, w[1], a1);
+                a1 = v_fma(b2, w[2], a1);
+                const v_float32 c0 = vx_load(p2), c1 = vx_load(p2 + 1), c2 = vx_load(p2 + 2);
+                a0 = v_fma(c0, w[6], a0);
+                a0 = v_fma(c1, w[7], a0);
+                a0 = v_fma(c2, w[8], a0);
+                a1 = v_fma(c0, w[3], a1);
+                a1 = v_fma(c1, w[4], a1);
+                a1 = v_fma(c2, w[5], a1);
+                a1 = v_fma(vx_load(p3), w[6], a1);
+                a1 = v_fma(vx_load(p3 + 1), w[7], a1);
+                a1 = v_fma(vx_load(p3 + 2), w[8], a1);
+                v_store(out1 + x, activate(a1, r.activation, zero, six));
+                if (x + VEC < r.outWidth)
+                    v_store(out0 + x, activate(a0, r.activation, zero, six));
+                else
+                {
+                    last0 = activate(a0, r.activation, zero, six);
+                    lastX = x;
+                }
+            }
+            // Row i's last vector reaches past its width into row i + 1: stored lane by lane.
+            if (lastX >= 0)
+            {
+                float lanes[VEC];
+                v_store(lanes, last0);
+                std::copy(lanes, lanes + (r.outWidth - lastX), out0 + lastX);
+            }
+        }
+        for (; i < r.count; i++)
+        {
+            float* out = r.out + size_t(i) * r.outWidth;
+            for (int x = 0; x < r.outWidth; x += VEC)
+            {
+                v_float32 acc = bias;
+                for (int ky = 0; ky < 3; ky++)
+                {
+                    const float* row = r.rows[i + ky] + x - pl;
+                    acc = v_fma(vx_load(row), w[3 * ky], acc);
+                    acc = v_fma(vx_load(row + 1), w[3 * ky + 1], acc);
+                    acc = v_fma(vx_load(row + 2), w[3 * ky + 2], acc);
+                }
+                v_store(out + x, activate(acc, r.activation, zero, six));
+            }
+        }
+        return;
+    }
+    for (int i = 0; i < r.count; i++)
+    {
+        float* out = r.out + size_t(i) * r.outWidth;
         for (int x = 0; x < r.outWidth; x += VEC)
         {
             v_float32 acc = bias;
             for (int ky = 0; ky < 3; ky++)
             {
-                const float* row = r.rows[ky] + x - pl;
-                acc = v_fma(vx_load(row), w[3 * ky], acc);
-                acc = v_fma(vx_load(row + 1), w[3 * ky + 1], acc);
-                acc = v_fma(vx_load(row + 2), w[3 * ky + 2], acc);
+                const float* row = r.rows[2 * i + ky] + 2 * x - pl;
+                v_float32 even, odd, even2, odd2;
+                v_load_deinterleave(row, even, odd);
+                v_load_deinterleave(row + 2, even2, odd2);
+                acc = v_fma(even, w[3 * ky], acc);
+                acc = v_fma(odd, w[3 * ky + 1], acc);
+                acc = v_fma(even2, w[3 * ky + 2], acc);
             }
-            v_store(r.out + x, activate(acc, r.activation, zero, six));
+            v_store(out + x, activate(acc, r.activation, zero, six));
         }
-        return;
-    }
-    for (int x = 0; x < r.outWidth; x += VEC)
-    {
-        v_float32 acc = bias;
-        for (int ky = 0; ky < 3; ky++)
-        {
-            const float* row = r.rows[ky] + 2 * x - pl;
-            v_float32 even, odd, even2, odd2;
-            v_load_deinterleave(row, even, odd);
-            v_load_deinterleave(row + 2, even2, odd2);
-            acc = v_fma(even, w[3 * ky], acc);
-            acc = v_fma(odd, w[3 * ky + 1], acc);
-            acc = v_fma(even2, w[3 * ky + 2], acc);
-        }
-        v_store(r.out + x, activate(acc, r.activation, zero, six));
     }
 }
 

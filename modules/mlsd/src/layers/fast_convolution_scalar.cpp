@@ -64,10 +64,11 @@ void runTiles(const Problem& p, int tileBegin, int tileEnd)
 void run3(const Problem& p, int tileBegin, int tileEnd) { runTiles<9>(p, tileBegin, tileEnd); }
 void run1(const Problem& p, int tileBegin, int tileEnd) { runTiles<1>(p, tileBegin, tileEnd); }
 
-void depthwise(const DepthwiseRow& r)
+void depthwise(const DepthwiseRows& r)
 {
-    for (int x = 0; x < r.outWidth; x++)
-        r.out[x] = depthwiseAt(r, x);
+    for (int i = 0; i < r.count; i++)
+        for (int x = 0; x < r.outWidth; x++)
+            r.out[size_t(i) * r.outWidth + x] = depthwiseAt(r, i, x);
 }
 
 } // namespace

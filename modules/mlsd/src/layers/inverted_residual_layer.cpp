@@ -9,8 +9,8 @@
 // time, so that only those rows of the expanded tensor and of the depthwise output exist, in
 // buffers that stay in the cache. The 1x1 steps are the fast convolution kernel's run1 (the
 // same products, in the same order, as the 1x1 layers it replaces), the depthwise step its
-// depthwise row; the graph side, which blocks become this layer, is graph/speed_rewrites.cpp
-// (fuseInvertedResiduals).
+// depthwise rows (a step's rows of one channel per call); the graph side, which blocks become
+// this layer, is graph/speed_rewrites.cpp (fuseInvertedResiduals).
 
 #include "../precomp.hpp"
 #include "fast_convolution.hpp"
@@ -192,12 +192,14 @@ private:
         pr.outStride = size_t(g.Ho) * g.Wo;
         pr.outWidth = pr.rowLen = g.Wo;
 
-        fast_convolution::DepthwiseRow dw;
+        fast_convolution::DepthwiseRows dw;
         dw.width = g.W;
         dw.stride = stride;
         dw.padLeft = g.padLeft;
         dw.activation = fast_convolution::ACT_RELU6;
         dw.outWidth = g.Wo;
+        std::vector<const float*> rowPointers(size_t(stride) * (g.rowsPerStep - 1) + 3);
+        dw.rows = rowPointers.data();
         const float* dwWeights = blobs[2].ptr<float>();
         const float* dwBias = blobs[3].ptr<float>();
 
@@ -219,6 +221,7 @@ private:
             have0 = need0;
             have1 = need1;
 
+            dw.count = yb - ya;
             for (int c = 0; c < expanded; c++)
             {
                 dw.weights = dwWeights + size_t(c) * 9;
@@ -226,16 +229,14 @@ private:
                 const float* plane = E + c * g.expandedPlane;
                 for (int r = 0; r < have1 - have0; r++)  // the pads stay zero: only [0, W) is written
                     std::copy(plane + size_t(r) * g.W, plane + size_t(r + 1) * g.W, padded + size_t(r) * g.paddedRow + 1);
-                for (int y = ya; y < yb; y++)
+                // The input rows of output rows [ya, yb): stride (yb - ya - 1) + 3 from stride ya - padTop.
+                for (int k = 0; k < stride * (yb - ya - 1) + 3; k++)
                 {
-                    for (int ky = 0; ky < 3; ky++)
-                    {
-                        const int iy = stride * y + ky - g.padTop;
-                        dw.rows[ky] = iy >= 0 && iy < g.H ? padded + size_t(iy - have0) * g.paddedRow + 1 : zeroRow;
-                    }
-                    dw.out = D + c * g.depthwisePlane + size_t(y - ya) * g.Wo;
-                    kernel.depthwise(dw);
+                    const int iy = stride * ya + k - g.padTop;
+                    rowPointers[k] = iy >= 0 && iy < g.H ? padded + size_t(iy - have0) * g.paddedRow + 1 : zeroRow;
                 }
+                dw.out = D + c * g.depthwisePlane;
+                kernel.depthwise(dw);
             }
 
             pr.output = out + size_t(ya) * g.Wo;
