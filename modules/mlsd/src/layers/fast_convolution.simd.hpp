@@ -292,6 +292,13 @@ void depthwise(const DepthwiseRows& r)
     for (int k = 0; k < 9; k++)
         w[k] = vx_setall_f32(r.weights[k]);
     const int pl = r.padLeft;
+    // acc plus one input row's three taps (x0, x1, x2: the row at kx = 0, 1, 2) with the weights
+    // of kernel row ky, in that order.
+    const auto row3 = [&w](v_float32 acc, v_float32 x0, v_float32 x1, v_float32 x2, int ky) {
+        acc = v_fma(x0, w[3 * ky], acc);
+        acc = v_fma(x1, w[3 * ky + 1], acc);
+        return v_fma(x2, w[3 * ky + 2], acc);
+    };
     if (r.stride == 1)
     {
         int i = 0;
@@ -306,31 +313,18 @@ void depthwise(const DepthwiseRows& r)
             int lastX = -1;
             for (int x = 0; x < r.outWidth; x += VEC)
             {
-                v_float32 a0 = bias, a1 = bias;
                 const float* p0 = in[0] + x - pl;
                 const float* p1 = in[1] + x - pl;
                 const float* p2 = in[2] + x - pl;
                 const float* p3 = in[3] + x - pl;
-                a0 = v_fma(vx_load(p0), w[0], a0);
-                a0 = v_fma(vx_load(p0 + 1), w[1], a0);
-                a0 = v_fma(vx_load(p0 + 2), w[2], a0);
+                v_float32 a0 = row3(bias, vx_load(p0), vx_load(p0 + 1), vx_load(p0 + 2), 0), a1;
                 const v_float32 b0 = vx_load(p1), b1 = vx_load(p1 + 1), b2 = vx_load(p1 + 2);
-                a0 = v_fma(b0, w[3], a0);
-                a0 = v_fma(b1, w[4], a0);
-                a0 = v_fma(b2, w[5], a0);
-                a1 = v_fma(b0, w[0], a1);
-                a1 = v_fma(b1, w[1], a1);
-                a1 = v_fma(b2, w[2], a1);
+                a0 = row3(a0, b0, b1, b2, 1);
+                a1 = row3(bias, b0, b1, b2, 0);
                 const v_float32 c0 = vx_load(p2), c1 = vx_load(p2 + 1), c2 = vx_load(p2 + 2);
-                a0 = v_fma(c0, w[6], a0);
-                a0 = v_fma(c1, w[7], a0);
-                a0 = v_fma(c2, w[8], a0);
-                a1 = v_fma(c0, w[3], a1);
-                a1 = v_fma(c1, w[4], a1);
-                a1 = v_fma(c2, w[5], a1);
-                a1 = v_fma(vx_load(p3), w[6], a1);
-                a1 = v_fma(vx_load(p3 + 1), w[7], a1);
-                a1 = v_fma(vx_load(p3 + 2), w[8], a1);
+                a0 = row3(a0, c0, c1, c2, 2);
+                a1 = row3(a1, c0, c1, c2, 1);
+                a1 = row3(a1, vx_load(p3), vx_load(p3 + 1), vx_load(p3 + 2), 2);
                 v_store(out1 + x, activate(a1, r.activation, zero, six));
                 if (x + VEC < r.outWidth)
                     v_store(out0 + x, activate(a0, r.activation, zero, six));
@@ -357,9 +351,7 @@ void depthwise(const DepthwiseRows& r)
                 for (int ky = 0; ky < 3; ky++)
                 {
                     const float* row = r.rows[i + ky] + x - pl;
-                    acc = v_fma(vx_load(row), w[3 * ky], acc);
-                    acc = v_fma(vx_load(row + 1), w[3 * ky + 1], acc);
-                    acc = v_fma(vx_load(row + 2), w[3 * ky + 2], acc);
+                    acc = row3(acc, vx_load(row), vx_load(row + 1), vx_load(row + 2), ky);
                 }
                 v_store(out + x, activate(acc, r.activation, zero, six));
             }
@@ -378,9 +370,7 @@ void depthwise(const DepthwiseRows& r)
                 v_float32 even, odd, even2, odd2;
                 v_load_deinterleave(row, even, odd);
                 v_load_deinterleave(row + 2, even2, odd2);
-                acc = v_fma(even, w[3 * ky], acc);
-                acc = v_fma(odd, w[3 * ky + 1], acc);
-                acc = v_fma(even2, w[3 * ky + 2], acc);
+                acc = row3(acc, even, odd, even2, ky);
             }
             v_store(out + x, activate(acc, r.activation, zero, six));
         }
