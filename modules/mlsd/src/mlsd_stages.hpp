@@ -83,7 +83,8 @@ CV_EXPORTS dnn::Net loadModelFromBuffer(const std::vector<uchar>& bytes, const s
                                         const FastConvolutionSettings& fastConvolution = FastConvolutionSettings());
 
 //! layers/fast_convolution_layer.cpp: hands @p settings to every fast convolution layer of @p net,
-//! each of which packs its weights for that kernel and precision; returns how many. The loader
+//! each of which packs its weights for that kernel and precision (its FP32 ones when a forward
+//! pass first takes their path); returns how many. The loader
 //! calls it right after cv::dnn imports the routed graph; whoever imports one itself (the tests)
 //! must call it before the net's first forward, which a layer never configured refuses with
 //! cv::Exception (StsError), as a layer that has run refuses new settings (cv::dnn sized its

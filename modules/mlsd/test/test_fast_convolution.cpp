@@ -335,6 +335,35 @@ TEST_P(Mlsd_FastConvolution, int8_matches_its_quantisation_and_cv_dnn)
     EXPECT_EQ(cv::norm(hiddenInt8.got, hiddenInt16.got, NORM_INF), 0.0) << c << ": one negative value outside the sample runs INT16";
 }
 
+// One INT8 layer object over passes: a signed input after non-negative ones runs INT16 (its
+// weights packed then, at the first such input), and the pass after it INT8 again; each pass bit
+// for bit what a fresh net of that precision gives.
+TEST(Mlsd_FastConvolution, int8_layer_runs_int16_for_a_later_signed_input_and_int8_after_it)
+{
+    if (!cv::mlsd::detail::int8Available())
+        MLSD_SKIP("PRECISION_INT8: this build or CPU has no AVX-512 VNNI");
+    const int INT8 = cv::mlsd::LineSegmentDetector::PRECISION_INT8, INT16 = cv::mlsd::LineSegmentDetector::PRECISION_INT16;
+    const ConvCase c{64, 64, 40, 40, 3, 1, "Relu"};
+    onnx::ModelProto routed = convModel(c);
+    ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(routed), 1);
+    const float lows[] = {0.f, -3.f, 0.f};
+    const int precisions[] = {INT8, INT16, INT8};
+    const std::string bytes = onnx_builder::serialize(routed);
+    dnn::Net net = dnn::readNetFromONNX(bytes.data(), bytes.size());
+    ASSERT_EQ(cv::mlsd::detail::configureFastConvolutions(net, settingsFor("auto", INT8)), 1);
+    for (int pass = 0; pass < 3; pass++)
+    {
+        SCOPED_TRACE("pass " + std::to_string(pass));
+        Mat input(std::vector<int>{1, c.cin, c.h, c.w}, CV_32F);
+        randu(input, lows[pass], 3.f);
+        net.setInput(input);
+        const Mat got = net.forward().clone();
+        const Mat fresh = forward(routed, input, nullptr, settingsFor("auto", precisions[pass]));
+        ASSERT_EQ(got.size, fresh.size);
+        EXPECT_EQ(cv::norm(got, fresh, NORM_INF), 0.0);
+    }
+}
+
 // INT8's clipping point (fast_convolution::int8Sample) against the histogram of its sample
 // (int8ClipPoint) to the bit, at 1, 3 and 8 threads: heavy-tailed values with ties, zeros and
 // NaNs, samples long enough that the point lies a few dozen values below the largest, a last
@@ -555,7 +584,7 @@ TEST(Mlsd_FastConvolution, one_layer_runs_direct_and_winograd_as_its_input_size_
         Mat input(std::vector<int>{1, c.cin, c.h, c.w}, CV_32F);
         randu(input, -3.f, 3.f);
         inputs.push_back(input);
-        refs.push_back(forward(convModel(c), input).clone());
+        refs.push_back(forward(convModel(c), input));
     }
     for (const std::string& kernel : kernels())
     {
@@ -592,7 +621,7 @@ TEST(Mlsd_FastConvolution, depthwise_rows_match_their_reference_with_every_kerne
         ASSERT_TRUE(k && k->depthwise) << kernel;
         for (int stride : {1, 2})
             for (int count = 1; count <= 5; count++)
-                for (int width : {1, 7, 16, 20, 33, 40})
+                for (int width : {1, 7, 16, 20, 32, 33, 40})
                     for (int padLeft : {0, 1})
                     {
                         SCOPED_TRACE(kernel + ": stride " + std::to_string(stride) + ", " + std::to_string(count) + " rows of " +
@@ -629,6 +658,10 @@ TEST(Mlsd_FastConvolution, depthwise_rows_match_their_reference_with_every_kerne
                                 const float ref = cv::mlsd::detail::fast_convolution::depthwiseAt(d, i, x), got = out[size_t(i) * d.outWidth + x];
                                 ASSERT_LE(std::abs(got - ref), 1e-5f * std::max(1.f, std::abs(ref))) << "row " << i << ", x " << x;
                             }
+                        // Nothing written past what DepthwiseRows allows (the last row rounded up to whole vectors).
+                        const size_t allowed = size_t(count - 1) * d.outWidth + size_t((d.outWidth + k->vec - 1) / k->vec * k->vec);
+                        for (size_t at = allowed; at < out.size(); at++)
+                            ASSERT_TRUE(cvIsNaN(out[at])) << "written at " << at << ", past " << allowed;
                     }
     }
 }

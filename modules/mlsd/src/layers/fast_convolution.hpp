@@ -128,9 +128,9 @@ struct WinogradChunk
 // channel: out row i, x = activation(bias + sum over ky, kx of weights[3 ky + kx] *
 // rows[stride i + ky][stride x + kx - padLeft]). The input rows are padded: readable, and zero,
 // from index -1 to width + kDepthwiseSlack - 1, so that no kernel tests a bound (a row above or
-// below the image is a padded row of zeros); the output rows lie outWidth apart, each written in
-// whole vectors up to outWidth rounded up to the kernel's vec (into the next row's start, or past
-// the last row).
+// below the image is a padded row of zeros). The output rows lie outWidth apart; a kernel may
+// write out[0, (count - 1) outWidth + outWidth rounded up to its vec): what a row's last vector
+// spills past its width is overwritten by the rows after it.
 struct DepthwiseRows
 {
     const float* const* rows;  //!< stride * (count - 1) + 3 input rows

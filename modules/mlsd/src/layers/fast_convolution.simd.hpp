@@ -307,8 +307,9 @@ void depthwise(const DepthwiseRows& r)
             const float* const* in = r.rows + i;
             float* out0 = r.out + size_t(i) * r.outWidth;
             float* out1 = out0 + r.outWidth;
-            // Row i + 1 first, as its last vector may reach into row i + 2's start, not back
-            // into row i + 1's own from row i's.
+            // Row i's last vector would spill into row i + 1, stored in the same loop: it is kept
+            // and stored lane by lane at the end. Row i + 1's may spill into row i + 2's start,
+            // which the next pair writes.
             v_float32 last0 = zero;
             int lastX = -1;
             for (int x = 0; x < r.outWidth; x += VEC)
@@ -326,7 +327,7 @@ void depthwise(const DepthwiseRows& r)
                 a1 = row3(a1, c0, c1, c2, 1);
                 a1 = row3(a1, vx_load(p3), vx_load(p3 + 1), vx_load(p3 + 2), 2);
                 v_store(out1 + x, activate(a1, r.activation, zero, six));
-                if (x + VEC < r.outWidth)
+                if (x + VEC <= r.outWidth)
                     v_store(out0 + x, activate(a0, r.activation, zero, six));
                 else
                 {

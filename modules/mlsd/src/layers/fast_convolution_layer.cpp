@@ -176,6 +176,7 @@ public:
         residual = params.get<int>("mlsd_residual", 0) != 0;
         stride = params.get<int>("mlsd_stride", 1);
         if (blobs.empty() || blobs.size() > 2 || blobs[0].dims != 4 || blobs[0].type() != CV_32F ||
+            (blobs.size() == 2 && (blobs[1].type() != CV_32F || !blobs[1].isContinuous())) ||
             blobs[0].size[2] != blobs[0].size[3] || (blobs[0].size[2] != 3 && blobs[0].size[2] != 1) ||
             dilation < 1 || dilation > 64 || (stride != 1 && stride != 2) ||
             (stride == 2 && (blobs[0].size[2] != 3 || dilation != 1 || params.get<int>("mlsd_residual", 0) != 0)))
@@ -500,11 +501,7 @@ public:
             if (!int8)
             {
                 if (int16Weights.packed.empty())
-                {
-                    std::lock_guard<std::mutex> lock(packing);
-                    if (int16Weights.packed.empty())
-                        packInteger(blobs[0].ptr<float>(), LineSegmentDetector::PRECISION_INT16, int16Weights);
-                }
+                    packInteger(blobs[0].ptr<float>(), LineSegmentDetector::PRECISION_INT16, int16Weights);
                 // The range, per chunk in parallel (cv::minMaxIdx runs on one thread), then over
                 // the chunks: the same values whatever the split.
                 const size_t chunk = 1 << 16;
@@ -759,12 +756,12 @@ public:
     // The FP32 weights of the path forward() takes for an input of H x W, packed the first time
     // it takes it: a layer holds only what its inputs use. Most 3x3 layers only ever run one of
     // direct and Winograd (whose weights are 4x the direct ones), and the integer and BF16 paths
-    // neither.
+    // neither. No lock: cv::dnn runs a net's layers one at a time, and one net is never run from
+    // two threads at once (cv::dnn::Net is not reentrant; the detector serialises detect()).
     void packFor(int H, int W)
     {
         if (runsBf16 || runsInteger)
             return;
-        std::lock_guard<std::mutex> lock(packing);
         if (useWinograd(H, W))
         {
             if (wgWeights.empty())
@@ -788,20 +785,23 @@ public:
                                 {1.0 / 24, 1.0 / 12, 1.0 / 6}, {1.0 / 24, -1.0 / 12, 1.0 / 6}, {0, 0, 1}};
         const float* w = blobs[0].ptr<float>();
         wgWeights.assign(size_t(N * N) * blocks * cin * mr, 0.f);
-        for (int o = 0; o < cout; o++)
-            for (int c = 0; c < cin; c++)
-            {
-                const float* g = w + (size_t(o) * cin + c) * 9;
-                for (int i = 0; i < N; i++)
-                    for (int j = 0; j < N; j++)
-                    {
-                        double u = 0;
-                        for (int ky = 0; ky < 3; ky++)
-                            for (int kx = 0; kx < 3; kx++)
-                                u += G[i][ky] * g[ky * 3 + kx] * G[j][kx];
-                        wgWeights[((size_t(i * N + j) * blocks + o / mr) * cin + c) * mr + o % mr] = float(u);
-                    }
-            }
+        // Each output channel writes its own entries: in parallel, as it runs in a first forward pass.
+        parallel_for_(Range(0, cout), [&](const Range& r) {
+            for (int o = r.start; o < r.end; o++)
+                for (int c = 0; c < cin; c++)
+                {
+                    const float* g = w + (size_t(o) * cin + c) * 9;
+                    for (int i = 0; i < N; i++)
+                        for (int j = 0; j < N; j++)
+                        {
+                            double u = 0;
+                            for (int ky = 0; ky < 3; ky++)
+                                for (int kx = 0; kx < 3; kx++)
+                                    u += G[i][ky] * g[ky * 3 + kx] * G[j][kx];
+                            wgWeights[((size_t(i * N + j) * blocks + o / mr) * cin + c) * mr + o % mr] = float(u);
+                        }
+                }
+        });
     }
 
     // The rule comes from per-layer timings of the direct and Winograd paths (the table is in
@@ -975,7 +975,6 @@ private:
     int dilation = 1, stride = 1, activation = 0, cin = 0, cout = 0, blocks = 0, taps = 9;
     bool winograd = false, residual = false;
     std::vector<float> packed, bias, wgWeights, zeros;  // packed and wgWeights: see packFor
-    std::mutex packing;
     // PRECISION_INT16 and PRECISION_INT8 (3x3 only): the INT16 weights (with PRECISION_INT8 the
     // INT8 ones, and the INT16 ones packed only at the first input with a value below 0), and the
     // per-forward scales (the input's folded in).

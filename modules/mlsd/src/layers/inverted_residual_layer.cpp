@@ -198,7 +198,8 @@ private:
         dw.padLeft = g.padLeft;
         dw.activation = fast_convolution::ACT_RELU6;
         dw.outWidth = g.Wo;
-        std::vector<const float*> rowPointers(size_t(stride) * (g.rowsPerStep - 1) + 3);
+        static thread_local std::vector<const float*> rowPointers;
+        rowPointers.resize(size_t(stride) * (g.rowsPerStep - 1) + 3);
         dw.rows = rowPointers.data();
         const float* dwWeights = blobs[2].ptr<float>();
         const float* dwBias = blobs[3].ptr<float>();
