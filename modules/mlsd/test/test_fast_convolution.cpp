@@ -73,13 +73,25 @@ cv::mlsd::detail::FastConvolutionSettings settingsFor(const std::string& kernel,
     return cv::mlsd::detail::fastConvolutionSettingsFor(p);
 }
 
-// @p m imported, its fast convolution layers (if routed) given @p settings as the loader does.
-Mat forward(const onnx::ModelProto& m, const Mat& input, std::vector<std::string>* types = nullptr,
-            const cv::mlsd::detail::FastConvolutionSettings& settings = cv::mlsd::detail::FastConvolutionSettings())
+// @p m imported, its fast convolution layers (if routed) given @p settings as the loader does;
+// how many were configured into @p configured where given.
+dnn::Net importConfigured(const onnx::ModelProto& m, const cv::mlsd::detail::FastConvolutionSettings& settings,
+                          int* configured = nullptr)
 {
     const std::string bytes = onnx_builder::serialize(m);
     dnn::Net net = dnn::readNetFromONNX(bytes.data(), bytes.size());
-    cv::mlsd::detail::configureFastConvolutions(net, settings);
+    const int n = cv::mlsd::detail::configureFastConvolutions(net, settings);
+    if (configured)
+        *configured = n;
+    return net;
+}
+
+// The output of @p m (importConfigured with @p settings) for @p input; its layer types into
+// @p types where given.
+Mat forward(const onnx::ModelProto& m, const Mat& input, std::vector<std::string>* types = nullptr,
+            const cv::mlsd::detail::FastConvolutionSettings& settings = cv::mlsd::detail::FastConvolutionSettings())
+{
+    dnn::Net net = importConfigured(m, settings);
     net.setInput(input);
     Mat out = net.forward().clone();
     if (types)
@@ -348,9 +360,9 @@ TEST(Mlsd_FastConvolution, int8_layer_runs_int16_for_a_later_signed_input_and_in
     ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(routed), 1);
     const float lows[] = {0.f, -3.f, 0.f};
     const int precisions[] = {INT8, INT16, INT8};
-    const std::string bytes = onnx_builder::serialize(routed);
-    dnn::Net net = dnn::readNetFromONNX(bytes.data(), bytes.size());
-    ASSERT_EQ(cv::mlsd::detail::configureFastConvolutions(net, settingsFor("auto", INT8)), 1);
+    int configured = 0;
+    dnn::Net net = importConfigured(routed, settingsFor("auto", INT8), &configured);
+    ASSERT_EQ(configured, 1);
     for (int pass = 0; pass < 3; pass++)
     {
         SCOPED_TRACE("pass " + std::to_string(pass));
@@ -591,9 +603,9 @@ TEST(Mlsd_FastConvolution, one_layer_runs_direct_and_winograd_as_its_input_size_
         SCOPED_TRACE("kernel " + kernel);
         onnx::ModelProto routed = convModel(small);
         ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(routed), 1);
-        const std::string bytes = onnx_builder::serialize(routed);
-        dnn::Net net = dnn::readNetFromONNX(bytes.data(), bytes.size());
-        ASSERT_EQ(cv::mlsd::detail::configureFastConvolutions(net, settingsFor(kernel)), 1);
+        int configured = 0;
+        dnn::Net net = importConfigured(routed, settingsFor(kernel), &configured);
+        ASSERT_EQ(configured, 1);
         for (size_t i = 0; i < inputs.size(); i++)
         {
             SCOPED_TRACE("run " + std::to_string(i) + ", " + std::to_string(sizes[i].w) + "x" + std::to_string(sizes[i].h));
@@ -819,16 +831,16 @@ TEST(Mlsd_FastConvolution, settings_stay_with_their_net)
         MLSD_SKIP("one kernel only (the scalar reference) in this build and CPU");
     onnx::ModelProto routed = convModel(ConvCase{32, 32, 20, 20, 3, 1, "Relu"});
     ASSERT_EQ(cv::mlsd::detail::routeFastConvolutions(routed), 1);
-    const std::string bytes = onnx_builder::serialize(routed);
     Mat input(std::vector<int>{1, 32, 20, 20}, CV_32F);
     RNG rng(4321);  // its own: the cases after this one draw from theRNG() as they did before it
     rng.fill(input, RNG::UNIFORM, -3.f, 3.f);
-    dnn::Net scalar = dnn::readNetFromONNX(bytes.data(), bytes.size());
-    ASSERT_EQ(cv::mlsd::detail::configureFastConvolutions(scalar, settingsFor("scalar")), 1);
+    int configured = 0;
+    dnn::Net scalar = importConfigured(routed, settingsFor("scalar"), &configured);
+    ASSERT_EQ(configured, 1);
     scalar.setInput(input);
     const Mat before = scalar.forward().clone();
-    dnn::Net best = dnn::readNetFromONNX(bytes.data(), bytes.size());
-    ASSERT_EQ(cv::mlsd::detail::configureFastConvolutions(best, settingsFor(names[0])), 1);
+    dnn::Net best = importConfigured(routed, settingsFor(names[0]), &configured);
+    ASSERT_EQ(configured, 1);
     best.setInput(input);
     best.forward();
     scalar.setInput(input);

@@ -17,6 +17,7 @@
 
 #include <opencv2/core/cvdef.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -185,23 +186,31 @@ struct Kernel
     void (*winogradMergeRow)(const float* row, size_t phaseOffset, int W, const float* residual, float* dst);
 };
 
-//! A convolution's weights [cout][cin][taps] (and bias, or none) packed as run3 / run1 read them:
-//! per block of mr output channels, per input channel and tap, the mr weights side by side; zero
-//! past cout.
-inline void packDirectWeights(const float* w, const float* b, int cout, int cin, int taps, int mr,
-                              std::vector<float>& packed, std::vector<float>& bias)
+//! A bias (or none: zeros) as every kernel reads it: per block of mr output channels, zero past cout.
+inline void packBias(const float* b, int cout, int mr, std::vector<float>& bias)
 {
-    const int blocks = (cout + mr - 1) / mr;
-    packed.assign(size_t(blocks) * cin * taps * mr, 0.f);
-    bias.assign(size_t(blocks) * mr, 0.f);
+    bias.assign(size_t((cout + mr - 1) / mr) * mr, 0.f);
+    if (b)
+        std::copy(b, b + cout, bias.begin());
+}
+
+//! A convolution's weights [cout][cin][taps] packed as run3 / run1 read them: per block of mr
+//! output channels, per input channel and tap, the mr weights side by side; zero past cout.
+inline void packDirectWeights(const float* w, int cout, int cin, int taps, int mr, std::vector<float>& packed)
+{
+    packed.assign(size_t((cout + mr - 1) / mr) * cin * taps * mr, 0.f);
     for (int o = 0; o < cout; o++)
-    {
         for (int c = 0; c < cin; c++)
             for (int k = 0; k < taps; k++)
                 packed[((size_t(o / mr) * cin + c) * taps + k) * mr + o % mr] = w[(size_t(o) * cin + c) * taps + k];
-        if (b)
-            bias[o] = b[o];
-    }
+}
+
+//! The weights and the bias (packBias) of a convolution, as the kernels read them.
+inline void packDirectWeights(const float* w, const float* b, int cout, int cin, int taps, int mr,
+                              std::vector<float>& packed, std::vector<float>& bias)
+{
+    packDirectWeights(w, cout, cin, taps, mr, packed);
+    packBias(b, cout, mr, bias);
 }
 
 // The integer 3x3 direct convolutions (fast_convolution_integer.simd.hpp), INT16 and INT8:

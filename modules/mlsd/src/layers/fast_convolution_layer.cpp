@@ -201,13 +201,11 @@ public:
         configured = false;
         kernel = *settings.kernel;
 
-        // The bias as every path reads it: per block of mr output channels, zero past cout. The
-        // FP32 weights are packed when a forward pass first needs them (packFor).
+        // The bias, as every path reads it; the FP32 weights are packed when a forward pass first
+        // needs them (packFor).
         const int mr = kernel.mr, blocksN = (cout + mr - 1) / mr;
         const float* w = blobs[0].ptr<float>();
-        bias.assign(size_t(blocksN) * mr, 0.f);
-        if (blobs.size() == 2)
-            std::copy(blobs[1].ptr<float>(), blobs[1].ptr<float>() + cout, bias.begin());
+        fast_convolution::packBias(blobs.size() == 2 ? blobs[1].ptr<float>() : nullptr, cout, mr, bias);
         blocks = blocksN;
         packed.clear();
         packed.shrink_to_fit();
@@ -769,10 +767,8 @@ public:
         }
         else if (packed.empty())
         {
-            // Per block of mr output channels, per input channel and tap, the mr weights side by
-            // side (broadcast one by one); the bias is configure()'s.
-            std::vector<float> unusedBias;
-            fast_convolution::packDirectWeights(blobs[0].ptr<float>(), nullptr, cout, cin, taps, kernel.mr, packed, unusedBias);
+            // The mr weights of a block side by side, broadcast one by one; the bias is configure()'s.
+            fast_convolution::packDirectWeights(blobs[0].ptr<float>(), cout, cin, taps, kernel.mr, packed);
         }
     }
 
